@@ -1,0 +1,242 @@
+#pragma once
+// core::Model: what a deck (or code) defines: grids, coordinate systems, elements, properties,
+// materials, constraints, load sets and parameters. It knows nothing about solving.
+// Units are the model's own consistent set; nothing is converted.
+#include <Eigen/Dense>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "flexrom/core/bdf_deck.h"
+#include "flexrom/core/coordinates.h"
+#include "flexrom/core/errors.h"
+
+namespace flexrom::core {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+struct Grid {
+  int id = 0;
+  int cp = 0;       // coordinate system of the input position
+  Vec3 x_input{0, 0, 0};
+  int cd = 0;       // displacement coordinate system (the DOFs are resolved in it)
+  std::string ps;   // permanent single-point constraints
+  Vec3 x{0, 0, 0};  // position in the basic system (resolved)
+  SourceLocation where;
+};
+
+struct Material {  // MAT1
+  int id = 0;
+  double E = 0, G = 0, nu = 0, rho = 0;
+  SourceLocation where;
+};
+
+// Cross-section properties at one station of a bar or beam (PBAR, PBARL, PBEAM, PBEAML).
+// Element axes: x from end A to end B, plane 1 = x-y (I1 = Izz), plane 2 = x-z (I2 = Iyy).
+struct BeamSection {
+  double A = 0, I1 = 0, I2 = 0, I12 = 0, J = 0;
+  double nsm = 0;          // non-structural mass per length
+  double nsi = 0;          // non-structural mass moment of inertia per length (about the NSM cg)
+  double cw = 0;           // warping coefficient (read; not used)
+  double m1 = 0, m2 = 0;   // NSM centre of gravity, (y, z) from the shear centre
+  double n1 = 0, n2 = 0;   // neutral axis, (y, z) from the shear centre
+};
+
+struct BeamProperty {
+  enum class Kind { PBAR, PBARL, PBEAM, PBEAML };
+  int id = 0;
+  int mid = 0;
+  Kind kind = Kind::PBAR;
+  std::string section_type;          // PBARL/PBEAML: ROD, TUBE, BAR, ...
+  BeamSection end_a, end_b;          // PBAR/PBARL: end_b == end_a
+  // Intermediate PBEAM stations (x/xb in (0,1)) for properties that vary along the element.
+  std::vector<std::pair<double, BeamSection>> stations;  // includes 0 and 1
+  std::vector<std::pair<double, std::vector<double>>> dims;  // PBARL/PBEAML dims per station
+  // Shear stiffness factors K1, K2 (shear area = K*A). 0 means rigid in shear (PBAR default).
+  double k1 = 0, k2 = 0;
+  SourceLocation where;
+  bool tapered() const { return stations.size() > 2 || dims.size() > 1; }
+  bool is_beam() const { return kind == Kind::PBEAM || kind == Kind::PBEAML; }
+};
+
+struct BeamElementCard {  // CBAR and CBEAM
+  int id = 0, pid = 0, ga = 0, gb = 0;
+  bool cbeam = false;
+  std::optional<Vec3> v;  // orientation vector (X1, X2, X3) in GA's displacement system
+  int g0 = 0;             // or orientation grid
+  std::string offt = "GGG";
+  std::string pa, pb;     // pin flags
+  Vec3 wa{0, 0, 0}, wb{0, 0, 0};
+  SourceLocation where;
+};
+
+struct RodProperty {  // PROD (or CONROD's own fields)
+  int id = 0, mid = 0;
+  double A = 0, J = 0, C = 0, nsm = 0;
+  SourceLocation where;
+};
+
+struct RodElement {  // CROD, CONROD
+  int id = 0, pid = 0, ga = 0, gb = 0;
+  bool conrod = false;
+  RodProperty own;  // CONROD
+  SourceLocation where;
+};
+
+struct SpringProperty {  // PELAS
+  int id = 0;
+  double k = 0, ge = 0, s = 0;
+  SourceLocation where;
+};
+
+struct SpringElement {  // CELAS1 (pid) and CELAS2 (k)
+  int id = 0, pid = 0;
+  double k = 0;  // CELAS2
+  bool has_own_k = false;
+  int g1 = 0, c1 = 0, g2 = 0, c2 = 0;  // g2 = 0: grounded
+  SourceLocation where;
+};
+
+struct BushProperty {  // PBUSH (K line)
+  int id = 0;
+  double k[6] = {0, 0, 0, 0, 0, 0};
+  double b[6] = {0, 0, 0, 0, 0, 0};
+  double ge[6] = {0, 0, 0, 0, 0, 0};
+  double m[6] = {0, 0, 0, 0, 0, 0};
+  SourceLocation where;
+};
+
+struct BushElement {  // CBUSH
+  int id = 0, pid = 0, ga = 0, gb = 0;  // gb = 0: grounded
+  std::optional<Vec3> v;
+  int g0 = 0;
+  std::optional<int> cid;  // element system; -1 = use orientation (v/g0); blank = basic/GA rules
+  double s = 0.5;          // spring location between GA and GB
+  int ocid = -1;
+  Vec3 s_offset{0, 0, 0};
+  SourceLocation where;
+};
+
+struct ConcentratedMass {  // CONM2
+  int id = 0, g = 0, cid = 0;
+  double mass = 0;
+  Vec3 offset{0, 0, 0};  // X1..X3, in cid (cid = -1: absolute basic position of the cg)
+  Mat3 inertia = Mat3::Zero();  // about the cg, in cid
+  SourceLocation where;
+};
+
+struct Rbe2 {
+  int id = 0, gn = 0;
+  std::string cm;
+  std::vector<int> gm;
+  SourceLocation where;
+};
+
+struct Rbe3 {
+  struct Group {
+    double weight = 1;
+    std::string c;
+    std::vector<int> grids;
+  };
+  int id = 0, refgrid = 0;
+  std::string refc;
+  std::vector<Group> groups;
+  std::vector<std::pair<int, std::string>> um;  // UM grids/components (dependent set)
+  SourceLocation where;
+};
+
+struct SpcEntry {  // one grid/component set of an SPC or SPC1 card
+  int sid = 0, grid = 0;
+  std::string components;
+  double value = 0;  // enforced displacement (SPC only)
+  SourceLocation where;
+};
+
+struct SpcAdd {
+  int sid = 0;
+  std::vector<int> sets;
+  SourceLocation where;
+};
+
+struct NodalLoad {  // FORCE and MOMENT
+  int sid = 0, grid = 0, cid = 0;
+  double scale = 0;
+  Vec3 n{0, 0, 0};
+  bool moment = false;
+  SourceLocation where;
+};
+
+struct GravLoad {
+  int sid = 0, cid = 0;
+  double scale = 0;
+  Vec3 n{0, 0, 0};
+  SourceLocation where;
+};
+
+struct LoadCombination {
+  int sid = 0;
+  double scale = 1;
+  std::vector<std::pair<double, int>> terms;
+  SourceLocation where;
+};
+
+struct EigrlCard {
+  int sid = 0;
+  std::optional<double> v1, v2;  // frequency range (Hz)
+  int nd = 0;                    // number of roots wanted (0: all in range)
+  std::string norm = "MASS";
+  SourceLocation where;
+};
+
+struct DofRef {
+  int grid = 0;
+  int component = 0;  // 1..6
+  auto operator<=>(const DofRef&) const = default;
+};
+
+struct Model {
+  std::string source;  // deck path
+  ExecutiveControl executive;
+  CaseControl case_control;
+
+  std::map<int, Grid> grids;
+  std::map<int, CoordSystem> coords;  // resolved, 0 = basic
+  std::map<int, Material> materials;
+  std::map<int, BeamProperty> beam_props;
+  std::map<int, BeamElementCard> beams;
+  std::map<int, RodProperty> rod_props;
+  std::map<int, RodElement> rods;
+  std::map<int, SpringProperty> spring_props;
+  std::map<int, SpringElement> springs;
+  std::map<int, BushProperty> bush_props;
+  std::map<int, BushElement> bushes;
+  std::map<int, ConcentratedMass> masses;
+  std::map<int, Rbe2> rbe2s;
+  std::map<int, Rbe3> rbe3s;
+  std::vector<SpcEntry> spcs;
+  std::map<int, SpcAdd> spcadds;
+  std::vector<NodalLoad> nodal_loads;
+  std::vector<GravLoad> gravs;
+  std::map<int, LoadCombination> load_combinations;
+  std::map<int, EigrlCard> eigrls;
+  std::set<DofRef> aset, qset;
+  std::map<int, std::vector<int>> set1;
+  std::map<std::string, std::string> params;
+  std::map<std::string, int> ignored_cards;  // cards without effect on flexrom's results
+
+  // PARAM helpers with Nastran's defaults.
+  double param_real(const std::string& name, double fallback) const;
+  int param_int(const std::string& name, int fallback) const;
+  std::string param_str(const std::string& name, const std::string& fallback) const;
+  double wtmass() const { return param_real("WTMASS", 1.0); }
+  bool coupled_mass() const { return param_int("COUPMASS", -1) > 0; }
+  // MSC's NASTRAN BARMASS: >= 1 includes the torsional inertia in the CBAR mass.
+  int barmass() const;
+
+  const Grid& grid(int id, const SourceLocation& where, const std::string& card, long card_id) const;
+};
+
+}  // namespace flexrom::core

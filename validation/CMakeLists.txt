@@ -1,0 +1,13 @@
+# flexrom::validation: GVT tables, model updating, gap-flap response; apps/ holds the executables.
+add_library(flexrom_validation INTERFACE)
+add_library(flexrom::validation ALIAS flexrom_validation)
+target_include_directories(flexrom_validation INTERFACE include)
+target_link_libraries(flexrom_validation INTERFACE flexrom::rom flexrom::core)
+
+add_executable(flexrom apps/flexrom_main.cpp apps/cli_output.cpp)
+target_link_libraries(flexrom PRIVATE flexrom::validation CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_options(flexrom PRIVATE ${flexrom_warnings})
+
+add_executable(flexrom_verify_nastran apps/verify_nastran.cpp)
+target_link_libraries(flexrom_verify_nastran PRIVATE flexrom::core fmt::fmt)
+target_compile_options(flexrom_verify_nastran PRIVATE ${flexrom_warnings})

@@ -4,7 +4,7 @@ add_library(flexrom::validation ALIAS flexrom_validation)
 target_include_directories(flexrom_validation INTERFACE include)
 target_link_libraries(flexrom_validation INTERFACE flexrom::rom flexrom::core)
 
-add_executable(flexrom apps/flexrom_main.cpp apps/cli_output.cpp)
+add_executable(flexrom apps/flexrom_main.cpp)
 target_link_libraries(flexrom PRIVATE flexrom::validation CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_options(flexrom PRIVATE ${flexrom_warnings})
 

@@ -1,1 +1,3 @@
-
+# Verification cases: each folder compares flexrom with a reference nobody here wrote.
+add_subdirectory(nastran_beams)
+add_subdirectory(cli)

@@ -13,7 +13,11 @@ struct Factorization::Impl {
   cholmod_common common;
   cholmod_factor* L = nullptr;
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double, Eigen::ColMajor, long>> eigen;
-  Impl() { cholmod_l_start(&common); }
+  Impl() {
+    cholmod_l_start(&common);
+    common.print = 0;  // failures are reported through FactorizationSummary, not stderr
+    common.error_handler = nullptr;
+  }
   ~Impl() {
     if (L) cholmod_l_free_factor(&L, &common);
     cholmod_l_finish(&common);

@@ -1,5 +1,7 @@
 #include "flexrom/core/static_solver.h"
 
+#include <fmt/format.h>
+
 #include <chrono>
 
 namespace flexrom::core {
@@ -20,6 +22,13 @@ StaticSummary solve_static(const StructuralMatrices& g, const ReducedSystem& rs,
   if (rs.u_enforced.squaredNorm() > 0) {
     Eigen::VectorXd ke = rs.T.transpose() * (g.K * rs.u_enforced);
     for (long j = 0; j < fa.cols(); ++j) fa.col(j) -= ke;
+  }
+  for (const auto& d : rs.summary.autospc) {
+    long gi = g.gset.index(d);
+    for (long j = 0; j < loads_g.cols(); ++j)
+      if (loads_g(gi, j) != 0)
+        s.warnings.push_back(fmt::format("load {:g} on GRID {} component {} (case {}) is lost: AUTOSPC constrained "
+                                         "that singular DOF", loads_g(gi, j), d.grid, d.component, j + 1));
   }
   Eigen::MatrixXd ua = f.solve(fa);
   for (long j = 0; j < fa.cols(); ++j) {

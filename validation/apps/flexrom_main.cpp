@@ -166,6 +166,8 @@ int cmd_static(const Common& c, const std::string& nodes_arg) {
       fmt::print(stderr, "error: {}: static: {}\n", c.model, a.summaries[k].message);
       return 3;
     }
+  for (const auto& s : a.summaries)
+    for (const auto& w : s.warnings) fmt::print(stderr, "warning: {}: {}\n", c.model, w);
   std::vector<int> nodes = nodes_arg.empty() ? std::vector<int>{} : parse_nodes(nodes_arg);
   for (int n : nodes)
     if (!m.grids.count(n)) throw InputError("--nodes: GRID " + std::to_string(n) + " is not in " + m.source);

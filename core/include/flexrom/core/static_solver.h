@@ -2,6 +2,7 @@
 // Linear statics K_aa u_a = Tᵀ (f_g − K_gg u_enforced) for many load cases on one factorization.
 #include <Eigen/Dense>
 #include <string>
+#include <vector>
 
 #include "flexrom/core/factorization.h"
 #include "flexrom/core/structural_matrices.h"
@@ -18,6 +19,7 @@ struct StaticSummary {
   long failed_dof = -1;  // a-set index of the first non-positive pivot (mechanism)
   double factor_seconds = 0, solve_seconds = 0;
   double max_residual = 0;  // ‖K u − f‖ / ‖f‖ over the cases
+  std::vector<std::string> warnings;  // e.g. loads applied to DOFs that AUTOSPC removed
 };
 
 // loads_g: g-set load vectors (columns). Returns g-set displacements (columns).

@@ -9,6 +9,7 @@ add_library(flexrom_core
   src/assembly.cpp
   src/constraints.cpp
   src/factorization.cpp
+  src/block_krylov.cpp
   src/modal_solver.cpp
   src/static_solver.cpp
   src/mass_properties.cpp
@@ -21,3 +22,5 @@ target_include_directories(flexrom_core SYSTEM PUBLIC ${SPECTRA_INCLUDE_DIR} ${C
 target_link_libraries(flexrom_core PUBLIC Eigen3::Eigen fmt::fmt ${HDF5_C_LIBRARIES}
   PRIVATE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} ${LAPACK_LIBRARIES} ${BLAS_LIBRARIES})
 target_compile_options(flexrom_core PRIVATE ${flexrom_warnings})
+# Eigen hands its large dense products to OpenBLAS (the Krylov basis updates)
+target_compile_definitions(flexrom_core PRIVATE EIGEN_USE_BLAS)

@@ -231,7 +231,7 @@ PhysicalLine lex_line(const std::string& raw, const SourceLocation& where) {
     while (std::getline(ss, item, ',')) parts.push_back(upper(trim(item)));
     if (!s.empty() && s.back() == ',') parts.push_back("");
     pl.first = parts.empty() ? "" : parts[0];
-    bool large = !pl.first.empty() && pl.first.back() == '*';
+    bool large = !pl.first.empty() && (pl.first.back() == '*' || pl.first[0] == '*');
     size_t per_line = large ? 4 : 8;
     if (large) pl.format = Format::Large;
     for (size_t i = 1; i < parts.size(); ++i) {
@@ -248,7 +248,8 @@ PhysicalLine lex_line(const std::string& raw, const SourceLocation& where) {
     return pl;
   }
   pl.first = fixed_field(s, 0, 8);
-  bool large = !pl.first.empty() && pl.first.back() == '*';
+  // a large-field card's name ends with '*'; its continuation lines start with '*' ('*', '*G1')
+  bool large = !pl.first.empty() && (pl.first.back() == '*' || pl.first[0] == '*');
   if (large) {
     pl.format = Format::Large;
     for (int k = 0; k < 4; ++k) pl.data.push_back(fixed_field(s, 8 + 16 * k, 16));
@@ -288,8 +289,8 @@ void lex_bulk(const std::vector<Line>& lines, std::vector<BulkCard>& cards) {
   std::string pending_marker;  // explicit field-10 marker of the card's last line
   SourceLocation pending_where;
   auto close_card = [&]() {
-    if (!cards.empty() && !pending_marker.empty() && pending_marker[0] == '+' &&
-        pending_marker.size() > 1) {
+    if (!cards.empty() && pending_marker.size() > 1 &&
+        (pending_marker[0] == '+' || pending_marker[0] == '*')) {
       throw InputError(pending_where.str() + ": " + cards.back().name +
                        (cards.back().blank(1) ? "" : " " + cards.back().fields[1]) +
                        ": truncated card: continuation marker '" + pending_marker +

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstdlib>
+#include <limits>
 
 namespace flexrom::core {
 
@@ -11,6 +13,7 @@ std::optional<double> parse_nastran_real(const std::string& text) {
   std::string s = text;
   std::replace(s.begin(), s.end(), 'D', 'E');
   std::replace(s.begin(), s.end(), 'd', 'E');
+  std::replace(s.begin(), s.end(), 'e', 'E');
   // Shorthand exponent: a sign after the mantissa (not first char, not after 'E').
   size_t e = s.find_first_of("Ee");
   if (e == std::string::npos) {
@@ -41,7 +44,12 @@ std::optional<long> parse_nastran_int(const std::string& text) {
   if (k == text.size()) return std::nullopt;
   for (size_t j = k; j < text.size(); ++j)
     if (!std::isdigit(static_cast<unsigned char>(text[j]))) return std::nullopt;
-  return std::strtol(text.c_str(), nullptr, 10);
+  errno = 0;
+  long v = std::strtol(text.c_str(), nullptr, 10);
+  // ids and counts are stored as int: larger values would wrap around silently
+  if (errno == ERANGE || v > std::numeric_limits<int>::max() || v < std::numeric_limits<int>::min())
+    return std::nullopt;
+  return v;
 }
 
 CardFields::CardFields(const BulkCard& card) : card_(card) {
@@ -66,7 +74,12 @@ std::string field_label(size_t i, const char* label) {
 long CardFields::integer(size_t i, const char* label) const {
   if (blank(i)) fail(i, field_label(i, label) + ": required integer is blank");
   auto v = parse_nastran_int(raw(i));
-  if (!v) fail(i, field_label(i, label) + ": expected an integer, got '" + raw(i) + "'");
+  if (!v) {
+    const std::string& t = raw(i);
+    bool digits = t.find_first_not_of("+-0123456789") == std::string::npos;
+    fail(i, field_label(i, label) + (digits ? ": integer '" + t + "' is out of range"
+                                            : ": expected an integer, got '" + t + "'"));
+  }
   return *v;
 }
 

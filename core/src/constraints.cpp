@@ -54,17 +54,24 @@ namespace {
 
 using Row = std::map<long, double>;  // g index -> coefficient
 
-struct Equations {
-  std::map<long, Row> dependent;                 // g index -> equation
-  std::map<long, std::string> owner;             // g index -> "RBE2 5"
+struct Owner {
+  std::string card;
+  int id = 0;
+  SourceLocation where;
+  std::string str() const { return card + " " + std::to_string(id); }
 };
 
-void add_dependent(Equations& eq, long g, Row row, const std::string& who, const SourceLocation& where,
-                   const char* card, int id, const DofMap& gset) {
+struct Equations {
+  std::map<long, Row> dependent;  // g index -> equation
+  std::map<long, Owner> owner;    // g index -> the rigid element that made it dependent
+};
+
+void add_dependent(Equations& eq, long g, Row row, const SourceLocation& where, const char* card, int id,
+                   const DofMap& gset) {
   auto it = eq.owner.find(g);
   if (it != eq.owner.end())
-    throw InputError(where, card, id, fmt::format("{} is already dependent in {}", gset.describe(g), it->second));
-  eq.owner[g] = who;
+    throw InputError(where, card, id, fmt::format("{} is already dependent in {}", gset.describe(g), it->second.str()));
+  eq.owner[g] = Owner{card, id, where};
   eq.dependent[g] = std::move(row);
 }
 
@@ -89,7 +96,7 @@ void rbe2_equations(const Model& model, const DofMap& gset, Equations& eq) {
         Row row;
         for (int j = 0; j < 6; ++j)
           if (std::abs(G(ci, j)) > 1e-14) row[nbase + j] = G(ci, j);
-        add_dependent(eq, mbase + ci, std::move(row), fmt::format("RBE2 {}", id), r.where, "RBE2", id, gset);
+        add_dependent(eq, mbase + ci, std::move(row), r.where, "RBE2", id, gset);
       }
     }
   }
@@ -151,7 +158,7 @@ void rbe3_equations(const Model& model, const DofMap& gset, Equations& eq) {
         double v = P.row(ci).dot(col);
         if (std::abs(v) > 1e-15) row[g] += v;
       }
-      add_dependent(eq, rbase + ci, std::move(row), fmt::format("RBE3 {}", id), r.where, "RBE3", id, gset);
+      add_dependent(eq, rbase + ci, std::move(row), r.where, "RBE3", id, gset);
     }
   }
 }
@@ -192,9 +199,11 @@ ReducedSystem apply_constraints(const Model& model, const StructuralMatrices& gm
   rbe2_equations(model, gset, eq);
   rbe3_equations(model, gset, eq);
   for (const auto& [g, row] : eq.dependent)
-    if (spc.count(g))
-      throw InputError(model.source + ": " + gset.describe(g) + " is dependent in " + eq.owner[g] +
-                       " and also constrained by SPC");
+    if (spc.count(g)) {
+      const Owner& o = eq.owner[g];
+      throw InputError(o.where, o.card, o.id,
+                       fmt::format("{} is dependent and also constrained by SPC (or GRID PS)", gset.describe(g)));
+    }
 
   // Resolve chains: express every dependent DOF in non-dependent DOFs.
   std::map<long, Row> resolved;
@@ -202,7 +211,8 @@ ReducedSystem apply_constraints(const Model& model, const StructuralMatrices& gm
   std::function<const Row&(long)> resolve = [&](long d) -> const Row& {
     if (auto it = resolved.find(d); it != resolved.end()) return it->second;
     if (!in_progress.insert(d).second)
-      throw InputError(model.source + ": rigid elements form a cycle through " + gset.describe(d) + " (" + eq.owner[d] + ")");
+      throw InputError(eq.owner[d].where, eq.owner[d].card, eq.owner[d].id,
+                       "rigid elements form a cycle through " + gset.describe(d));
     Row out;
     for (const auto& [j, c] : eq.dependent.at(d)) {
       if (eq.dependent.count(j)) {

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -50,10 +51,13 @@ void write_dof_map(core::H5Writer& h5, const core::DofMap& map, const std::strin
   h5.write(group + "/component", comp);
 }
 
-int cmd_modes(const Common& c, std::optional<int> n) {
+int cmd_modes(const Common& c, std::optional<int> n, const std::string& method = "block") {
   core::Model m = load(c);
   core::ModalAnalysisOptions opt;
   opt.n_modes = n;
+  if (const char* bs = std::getenv("FLEXROM_BLOCK_SIZE")) opt.solver.block_size = std::atoi(bs);
+  if (method == "lanczos") opt.solver.method = core::ModalOptions::Method::Lanczos;
+  if (method == "dense") opt.solver.method = core::ModalOptions::Method::Dense;
   core::ModalAnalysis a = core::run_modes(m, opt);
   core::MassProperties mp = core::mass_properties(m, a.g);
   if (!a.summary.converged) {
@@ -88,15 +92,20 @@ int cmd_modes(const Common& c, std::optional<int> n) {
     j["shift"] = a.summary.shift;
     j["factor_seconds"] = a.summary.factor_seconds;
     j["solve_seconds"] = a.summary.solve_seconds;
+    j["operator_seconds"] = a.summary.operator_seconds;
     j["operator_solves"] = a.summary.operator_solves;
+    j["block_solves"] = a.summary.block_solves;
+    j["method"] = a.summary.method;
     if (!a.reduced.summary.autospc.empty()) j["autospc_dofs"] = a.reduced.summary.autospc.size();
     std::cout << j.dump(2) << "\n";
     return 0;
   }
   say(c, fmt::format("{}: {}\n", m.source, a.reduced.summary.report()));
-  say(c, fmt::format("{} modes (shift {:.4g}, {} Lanczos restarts, {} solves; factorization {:.3f} s, "
-                     "solves {:.3f} s)\n", a.modes.size(), a.summary.shift, a.summary.iterations,
-                     a.summary.operator_solves, a.summary.factor_seconds, a.summary.solve_seconds));
+  say(c, fmt::format("{} modes by {} (shift {:.4g}, {} restarts, {} right-hand sides in {} block solves; "
+                     "factorization {:.3f} s, solves {:.3f} s, rest {:.3f} s)\n", a.modes.size(), a.summary.method,
+                     a.summary.shift, a.summary.iterations, a.summary.operator_solves, a.summary.block_solves,
+                     a.summary.factor_seconds, a.summary.operator_seconds,
+                     a.summary.solve_seconds - a.summary.operator_seconds));
   say(c, "  mode      frequency [Hz]     eigenvalue      residual\n");
   for (long i = 0; i < a.modes.size(); ++i)
     say(c, fmt::format("  {:4d}  {:18.6f}  {:14.6e}  {:10.2e}\n", i + 1, a.modes.frequencies_hz[i],
@@ -250,6 +259,9 @@ int main(int argc, char** argv) {
   add_common(modes);
   modes->add_option("-n,--modes", n_modes, "number of modes (default: EIGRL ND, else 10)")->check(CLI::PositiveNumber);
   modes->add_option("-o,--output", c.output, "HDF5 results file");
+  std::string method = "block";
+  modes->add_option("--method", method, "eigensolver: block (block shift-invert Krylov), lanczos (Spectra), dense")
+      ->check(CLI::IsMember({"block", "lanczos", "dense"}));
   auto* mass = app.add_subcommand("mass", "rigid-body mass properties (grid point weight generator)");
   add_common(mass);
   mass->add_option("--grid", grid, "reference grid (default: PARAM,GRDPNT, else the basic origin)");
@@ -267,7 +279,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
-    if (*modes) return cmd_modes(c, n_modes);
+    if (*modes) return cmd_modes(c, n_modes, method);
     if (*mass) return cmd_mass(c, grid);
     if (*stat) return cmd_static(c, nodes);
     if (*run) {

@@ -1,0 +1,133 @@
+#pragma once
+// Helpers shared by the core unit tests: temporary folders, deck text in free-field format, and
+// a static solve of several load sets on one factorization.
+#include <Eigen/Dense>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "flexrom/core/bdf_reader.h"
+#include "flexrom/core/static_solver.h"
+#include "flexrom/core/structural_matrices.h"
+
+namespace flexrom::test {
+
+// A fresh folder under the system temporary directory, removed with everything in it.
+class TempDir {
+ public:
+  TempDir() {
+    static std::atomic<int> counter{0};
+    auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
+    std::random_device rd;  // distinct across processes (ctest -j runs tests in parallel)
+    for (int attempt = 0;; ++attempt) {
+      path_ = std::filesystem::temp_directory_path() /
+              ("flexrom_core_tests_" + std::to_string(stamp) + "_" + std::to_string(rd()) + "_" +
+               std::to_string(counter++));
+      if (std::filesystem::create_directories(path_)) break;  // false: it already existed
+      if (attempt > 100) throw std::runtime_error("cannot create a fresh temporary folder");
+    }
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  // Writes `text` to path()/relative (creating folders) and returns the full path.
+  std::string write(const std::string& relative, const std::string& text) const {
+    std::filesystem::path p = path_ / relative;
+    std::filesystem::create_directories(p.parent_path());
+    std::ofstream out(p, std::ios::binary);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write " + p.string());
+    return p.string();
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// A real number as a Nastran field: full precision, always with a '.' or an exponent.
+inline std::string real(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17G", v);
+  std::string s(buf);
+  if (s.find_first_of(".E") == std::string::npos) s += ".";
+  return s;
+}
+
+// One free-field card: fields joined by commas (strings used verbatim).
+inline std::string card(std::initializer_list<std::string> fields) {
+  std::string s;
+  for (const auto& f : fields) s += (s.empty() ? "" : ",") + f;
+  return s + "\n";
+}
+
+inline std::string grid(int id, const Eigen::Vector3d& x, int cp = 0, int cd = 0,
+                        const std::string& ps = "") {
+  return card({"GRID", std::to_string(id), cp ? std::to_string(cp) : "", real(x[0]), real(x[1]),
+               real(x[2]), cd ? std::to_string(cd) : "", ps});
+}
+
+inline std::string force(int sid, int g, double scale, const Eigen::Vector3d& n, int cid = 0,
+                         bool moment = false) {
+  return card({moment ? "MOMENT" : "FORCE", std::to_string(sid), std::to_string(g),
+               cid ? std::to_string(cid) : "", real(scale), real(n[0]), real(n[1]), real(n[2])});
+}
+
+// Static solution of several load sets with one SPC set.
+struct StaticRun {
+  core::Model model;
+  core::StructuralMatrices g;
+  core::ReducedSystem rs;
+  core::StaticSummary summary;
+  Eigen::MatrixXd U;  // g-set displacements, one column per load set
+  std::vector<int> sids;
+
+  // Displacement (grid, component 1..6) of load set column k.
+  double u(int grid, int component, long k = 0) const {
+    long i = g.gset.index(grid, component);
+    if (i < 0) throw std::out_of_range("no DOF " + std::to_string(grid) + "/" + std::to_string(component));
+    return U(i, k);
+  }
+  Eigen::Vector3d translation(int grid, long k = 0) const {
+    return {u(grid, 1, k), u(grid, 2, k), u(grid, 3, k)};
+  }
+  Eigen::Vector3d rotation(int grid, long k = 0) const {
+    return {u(grid, 4, k), u(grid, 5, k), u(grid, 6, k)};
+  }
+};
+
+inline StaticRun solve_static(const std::string& bulk, std::optional<int> spc_set,
+                              const std::vector<int>& sids, const std::string& name = "test.bdf") {
+  StaticRun r;
+  r.model = core::read_model_text(bulk, name);
+  r.g = core::assemble(r.model);
+  core::ConstraintOptions co;
+  co.spc_set = spc_set;
+  r.rs = core::apply_constraints(r.model, r.g, co);
+  Eigen::MatrixXd F(r.g.gset.size(), static_cast<long>(sids.size()));
+  for (size_t k = 0; k < sids.size(); ++k) F.col(static_cast<long>(k)) = core::load_vector(r.model, r.g, sids[k]);
+  r.summary = core::solve_static(r.g, r.rs, F, r.U);
+  r.sids = sids;
+  return r;
+}
+
+// |a − b| / |b| (|a − b| when b == 0).
+inline double rel_err(double a, double b) {
+  double d = std::abs(a - b);
+  return b != 0 ? d / std::abs(b) : d;
+}
+
+}  // namespace flexrom::test

@@ -56,11 +56,15 @@ if [[ ! -x "$venv/bin/python" ]] || ! "$venv/bin/python" -c "import numpy, scipy
   /usr/bin/python3 -m venv "$venv"
   "$venv/bin/python" -m pip install -q --disable-pip-version-check "${py_packages[@]}"
 fi
-# scikit-sparse (CHOLMOD for scipy) is an optional benchmark peer; 0.4.12 is the last release that
-# builds against the SuiteSparse 5 of Debian 12.
+# scikit-sparse (CHOLMOD for scipy) is an optional benchmark peer. 0.4.12 is the last release that
+# builds against Debian 12's SuiteSparse 5; its sdist pins old numpy headers, so it is built without
+# build isolation against the environment's own numpy (with Cython 3), else it fails to import.
 if [[ -z "${FLEXROM_NO_SKSPARSE:-}" ]] && ! "$venv/bin/python" -c "import sksparse.cholmod" 2>/dev/null; then
   if [[ ! -f "$venv/.sksparse-failed" ]]; then
-    "$venv/bin/python" -m pip install -q --disable-pip-version-check "scikit-sparse==0.4.12" >/tmp/flexrom-sksparse.log 2>&1 ||
+    { "$venv/bin/python" -m pip install -q --disable-pip-version-check cython setuptools wheel &&
+      "$venv/bin/python" -m pip install -q --disable-pip-version-check --no-cache-dir --no-build-isolation \
+        --force-reinstall --no-deps "scikit-sparse==0.4.12" &&
+      "$venv/bin/python" -c "import sksparse.cholmod"; } >/tmp/flexrom-sksparse.log 2>&1 ||
       { touch "$venv/.sksparse-failed"; echo "setup: scikit-sparse did not install (optional benchmark peer); see /tmp/flexrom-sksparse.log"; }
   fi
 fi

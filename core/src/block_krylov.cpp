@@ -138,6 +138,7 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
     // Done at tolerance/100, or at tolerance once a restart no longer halves the worst
     // residual (its round-off floor is reached).
     double worst = want ? res.head(want).maxCoeff() : 0.0;
+    if (o.progress) o.progress(cycle, int((res.head(want).array() <= o.tolerance).count()), worst);
     bool done = want == nev && (worst <= 1e-2 * o.tolerance || (worst <= o.tolerance && worst > 0.5 * previous_worst));
     previous_worst = worst;
     bool exhausted = q < m;  // the Krylov space became invariant: nothing more to find

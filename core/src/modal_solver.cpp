@@ -113,6 +113,7 @@ ModalSummary ModalSolver::solve(const SparseMatrix& K, const SparseMatrix& M, Mo
       BlockKrylovOptions bo;
       bo.n_eigen = int(nev);
       bo.block_size = options_.block_size;
+      bo.progress = options_.progress;
       bo.tolerance = options_.tolerance;  // on the operator residual: see block_krylov.cpp
       BlockKrylovResult br = block_krylov_eigen(factor, M, bo);
       s.iterations = br.restarts;

@@ -51,14 +51,20 @@ void write_dof_map(core::H5Writer& h5, const core::DofMap& map, const std::strin
   h5.write(group + "/component", comp);
 }
 
-int cmd_modes(const Common& c, std::optional<int> n, const std::string& method = "block") {
+int cmd_modes(const Common& c, std::optional<int> n, const std::string& method = "block", int block_size = 0) {
   core::Model m = load(c);
   core::ModalAnalysisOptions opt;
   opt.n_modes = n;
-  if (const char* bs = std::getenv("FLEXROM_BLOCK_SIZE")) opt.solver.block_size = std::atoi(bs);
+  opt.solver.block_size = block_size;
+  if (!c.quiet && !c.json && isatty(STDERR_FILENO))
+    opt.solver.progress = [](int restart, int converged, double worst) {
+      fmt::print(stderr, "\r  block Krylov: restart {:3d}, {:4d} modes converged, worst residual {:.1e} ", restart,
+                 converged, worst);
+    };
   if (method == "lanczos") opt.solver.method = core::ModalOptions::Method::Lanczos;
   if (method == "dense") opt.solver.method = core::ModalOptions::Method::Dense;
   core::ModalAnalysis a = core::run_modes(m, opt);
+  if (opt.solver.progress) fmt::print(stderr, "\n");
   core::MassProperties mp = core::mass_properties(m, a.g);
   if (!a.summary.converged) {
     std::string where = a.summary.failed_dof >= 0 && a.summary.failed_dof < a.reduced.aset.size()
@@ -262,6 +268,9 @@ int main(int argc, char** argv) {
   std::string method = "block";
   modes->add_option("--method", method, "eigensolver: block (block shift-invert Krylov), lanczos (Spectra), dense")
       ->check(CLI::IsMember({"block", "lanczos", "dense"}));
+  int block_size = 0;
+  modes->add_option("--block-size", block_size, "right-hand sides per block solve (default: automatic)")
+      ->check(CLI::NonNegativeNumber);
   auto* mass = app.add_subcommand("mass", "rigid-body mass properties (grid point weight generator)");
   add_common(mass);
   mass->add_option("--grid", grid, "reference grid (default: PARAM,GRDPNT, else the basic origin)");
@@ -279,7 +288,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
-    if (*modes) return cmd_modes(c, n_modes, method);
+    if (*modes) return cmd_modes(c, n_modes, method, block_size);
     if (*mass) return cmd_mass(c, grid);
     if (*stat) return cmd_static(c, nodes);
     if (*run) {

@@ -10,6 +10,7 @@
 // with the residual block. Block solves, not single-vector ones, dominate on large models:
 // CHOLMOD solves b right-hand sides at once at a fraction of b single solves' cost.
 #include <Eigen/Dense>
+#include <functional>
 
 #include "flexrom/core/factorization.h"
 #include "flexrom/core/structural_matrices.h"
@@ -24,6 +25,8 @@ struct BlockKrylovOptions {
   double tolerance = 1e-12;  // ‖A x − θ x‖ / ‖θ x‖ of every wanted pair
   unsigned seed = 12345;
   bool polish = true;   // a final block step from the Ritz vectors (one more solve)
+  // Called after every Rayleigh–Ritz step: (restart, converged wanted pairs, worst residual).
+  std::function<void(int, int, double)> progress;
 };
 
 struct BlockKrylovResult {

@@ -3,6 +3,7 @@
 // CHOLMOD factorization of K − σM (METHODS.md §1). A negative shift makes K − σM positive
 // definite for free-free models; modes come out mass-normalized (φᵀ M φ = 1).
 #include <Eigen/Dense>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -26,6 +27,8 @@ struct ModalOptions {
   double tolerance = 1e-10;        // Spectra's relative eigenvalue tolerance
   std::optional<double> f_min_hz, f_max_hz;  // EIGRL V1, V2: keep modes in range
   FactorizationOptions factorization;
+  // Progress of the block solver: (restart, converged modes, worst residual); empty = quiet.
+  std::function<void(int, int, double)> progress;
   std::string validate() const;
 };
 

@@ -165,6 +165,18 @@ struct Builder {
     insert_unique(m.beam_props, p.id, p, f);
   }
 
+  // Shared by PBARL and PBEAML: GROUP and TYPE; returns the shape's number of dimensions.
+  int section_header(const CardFields& f, BeamProperty& p) {
+    std::string group = f.string_or(3, "GROUP", "MSCBML0");
+    if (group != "MSCBML0") f.fail(3, "only the MSCBML0 section library is supported, got '" + group + "'");
+    p.section_type = f.string_or(4, "TYPE", "");
+    try {
+      return section_dimension_count(p.section_type);
+    } catch (const std::invalid_argument& e) {
+      f.fail(4, e.what());
+    }
+  }
+
   // Shared by PBARL and PBEAML: reads `n` dimensions from flat field i.
   std::vector<double> dims_at(const CardFields& f, size_t i, int n) {
     std::vector<double> d;
@@ -177,15 +189,7 @@ struct Builder {
     p.kind = BeamProperty::Kind::PBARL;
     p.id = positive_id(f, 1, "PID");
     p.mid = positive_id(f, 2, "MID");
-    std::string group = f.string_or(3, "GROUP", "MSCBML0");
-    if (group != "MSCBML0") f.fail(3, "only the MSCBML0 section library is supported, got '" + group + "'");
-    p.section_type = f.string_or(4, "TYPE", "");
-    int n;
-    try {
-      n = section_dimension_count(p.section_type);
-    } catch (const std::invalid_argument& e) {
-      f.fail(4, e.what());
-    }
+    int n = section_header(f, p);
     auto d = dims_at(f, 9, n);
     BeamSection s;
     s.nsm = f.real_or(9 + n, "NSM", 0);
@@ -279,15 +283,7 @@ struct Builder {
     p.kind = BeamProperty::Kind::PBEAML;
     p.id = positive_id(f, 1, "PID");
     p.mid = positive_id(f, 2, "MID");
-    std::string group = f.string_or(3, "GROUP", "MSCBML0");
-    if (group != "MSCBML0") f.fail(3, "only the MSCBML0 section library is supported, got '" + group + "'");
-    p.section_type = f.string_or(4, "TYPE", "");
-    int n;
-    try {
-      n = section_dimension_count(p.section_type);
-    } catch (const std::invalid_argument& e) {
-      f.fail(4, e.what());
-    }
+    int n = section_header(f, p);
     // From flat field 9: DIM1..DIMn(A), NSM(A), then repeated: SO, X/XB, DIM1..DIMn, NSM.
     size_t i = 9;
     std::vector<std::pair<double, BeamSection>> st;

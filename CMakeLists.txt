@@ -16,6 +16,10 @@ set(FLEXROM_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "Read-only shared folder with reference cases (lies beside the clone)")
 
 set(flexrom_warnings -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+# GCC 12 reports -Wrestrict false positives inside std::string concatenation (GCC bug 105329)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND flexrom_warnings -Wno-restrict)
+endif()
 if(FLEXROM_WERROR)
   list(APPEND flexrom_warnings -Werror)
 endif()

@@ -10,7 +10,7 @@ constexpr double deg = std::numbers::pi / 180.0;
 }
 
 Eigen::Vector3d CoordSystem::to_basic(const Eigen::Vector3d& p) const {
-  Eigen::Vector3d xyz;
+  Eigen::Vector3d xyz = p;
   switch (type) {
     case Type::Rectangular:
       xyz = p;

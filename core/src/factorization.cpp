@@ -58,6 +58,12 @@ FactorizationSummary Factorization::factorize(const SparseMatrix& A, const Facto
     c.supernodal = o.supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
     c.final_ll = 1;
     c.quick_return_if_not_posdef = 1;
+    using O = FactorizationOptions::Ordering;
+    if (o.ordering != O::Default) {
+      c.nmethods = 1;
+      c.method[0].ordering = o.ordering == O::AMD ? CHOLMOD_AMD : o.ordering == O::METIS ? CHOLMOD_METIS : CHOLMOD_NESDIS;
+      c.postorder = 1;
+    }
     if (impl_->L) cholmod_l_free_factor(&impl_->L, &c);
     impl_->L = cholmod_l_analyze(&cs, &c);
     if (!impl_->L) {

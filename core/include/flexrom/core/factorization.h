@@ -13,6 +13,10 @@ struct FactorizationOptions {
   enum class Backend { Cholmod, Eigen };
   Backend backend = Backend::Cholmod;
   bool supernodal = true;  // CHOLMOD_SUPERNODAL (else simplicial)
+  // Fill-reducing ordering: CHOLMOD's default tries AMD and, when AMD's fill is high, METIS,
+  // keeping the better; the others force one method.
+  enum class Ordering { Default, AMD, METIS, NESDIS };
+  Ordering ordering = Ordering::Default;
 };
 
 struct FactorizationSummary {

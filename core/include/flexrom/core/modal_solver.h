@@ -46,7 +46,7 @@ struct ModalSummary {
   double shift = 0;
   long n_requested = 0, n_converged = 0;
   long iterations = 0, operator_solves = 0;  // restarts; right-hand sides solved
-  long block_solves = 0;                     // multi-RHS solve calls (BlockKrylov)
+  long block_solves = 0;                     // solve calls (each a block of right-hand sides)
   std::string method;
   double factor_seconds = 0;   // factorization of K − σM
   double operator_seconds = 0; // inside the (block) solves with the factor

@@ -1,1 +1,5 @@
-
+# Benchmarks (tools/bench/README.md). flexrom_bench_modes: times the SOL 103 path on a deck and
+# exports the a-set K, M to HDF5 so that tools/bench/peer_eigsh.py solves the same matrices.
+add_executable(flexrom_bench_modes bench_modes.cpp)
+target_link_libraries(flexrom_bench_modes PRIVATE flexrom::core fmt::fmt)
+target_compile_options(flexrom_bench_modes PRIVATE ${flexrom_warnings})

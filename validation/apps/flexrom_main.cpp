@@ -56,11 +56,6 @@ int cmd_modes(const Common& c, std::optional<int> n, const std::string& method =
   core::ModalAnalysisOptions opt;
   opt.n_modes = n;
   opt.solver.block_size = block_size;
-  if (const char* o = std::getenv("FLEXROM_ORDERING")) {  // experiments: amd, metis, nesdis
-    std::string s(o);
-    using O = core::FactorizationOptions::Ordering;
-    opt.solver.factorization.ordering = s == "amd" ? O::AMD : s == "metis" ? O::METIS : s == "nesdis" ? O::NESDIS : O::Default;
-  }
   if (!c.quiet && !c.json && isatty(STDERR_FILENO))
     opt.solver.progress = [](int restart, int converged, double worst) {
       fmt::print(stderr, "\r  block Krylov: restart {:3d}, {:4d} modes converged, worst residual {:.1e} ", restart,

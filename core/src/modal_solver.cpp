@@ -102,6 +102,7 @@ void block_modes(const Factorization& factor, const SparseMatrix& M, long nev, c
   BlockKrylovOptions bo;
   bo.n_eigen = int(nev);
   bo.block_size = o.block_size;
+  bo.basis_size = o.basis_size;
   bo.progress = o.progress;
   bo.tolerance = o.tolerance;  // on the operator residual: see block_krylov.cpp
   BlockKrylovResult br = block_krylov_eigen(factor, M, bo);

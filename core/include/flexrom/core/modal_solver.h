@@ -21,6 +21,7 @@ struct ModalOptions {
   Method method = Method::BlockKrylov;
   int n_modes = 10;                // number of lowest modes
   int block_size = 0;              // BlockKrylov: 0 = automatic
+  int basis_size = 0;              // BlockKrylov: 0 = automatic
   std::optional<double> shift;     // σ (rad²/s²); default: −1e-8 × median(K_ii / M_ii)
   int ncv = 0;                     // Lanczos basis size; 0: max(2n + 1, n + 20)
   int max_restarts = 1000;

@@ -37,13 +37,10 @@ Mat m_orthonormalize(const Mat& Q, const Mat& MQ, long q, Mat& V, const SparseMa
   return MV;
 }
 
-double norm1(const SparseMatrix& A) {  // symmetric, lower or full storage: max column sum
+double norm1(const SparseMatrix& A) {  // max column sum (K and M are stored in full)
   Eigen::VectorXd col = Eigen::VectorXd::Zero(A.cols());
   for (long k = 0; k < A.outerSize(); ++k)
-    for (SparseMatrix::InnerIterator it(A, k); it; ++it) {
-      col[it.col()] += std::abs(it.value());
-      if (it.row() != it.col()) col[it.row()] += 0.0;
-    }
+    for (SparseMatrix::InnerIterator it(A, k); it; ++it) col[it.col()] += std::abs(it.value());
   return col.maxCoeff();
 }
 

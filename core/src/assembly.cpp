@@ -97,8 +97,9 @@ StructuralMatrices assemble(const Model& model) {
 
 Eigen::VectorXd load_vector(const Model& model, const StructuralMatrices& g, int sid) {
   Eigen::VectorXd f = Eigen::VectorXd::Zero(g.gset.size());
-  bool found = false;
+  // Adds the FORCE/MOMENT/GRAV cards of one set; false when the set has none.
   auto add_simple = [&](int set, double scale) {
+    bool found = false;
     for (const auto& l : model.nodal_loads) {
       if (l.sid != set) continue;
       found = true;
@@ -121,22 +122,19 @@ Eigen::VectorXd load_vector(const Model& model, const StructuralMatrices& g, int
       }
       f += g.M * a;
     }
+    return found;
   };
   auto it = model.load_combinations.find(sid);
   if (it != model.load_combinations.end()) {
     for (const auto& [si, li] : it->second.terms) {
       if (model.load_combinations.count(li))
         throw InputError(it->second.where, "LOAD", sid, fmt::format("set {} is itself a LOAD combination", li));
-      bool before = found;
-      found = false;
-      add_simple(li, it->second.scale * si);
-      if (!found) throw InputError(it->second.where, "LOAD", sid, fmt::format("load set {} is not defined", li));
-      found = found || before;
+      if (!add_simple(li, it->second.scale * si))
+        throw InputError(it->second.where, "LOAD", sid, fmt::format("load set {} is not defined", li));
     }
-  } else {
-    add_simple(sid, 1.0);
+  } else if (!add_simple(sid, 1.0)) {
+    throw InputError(model.source + ": case control: LOAD " + std::to_string(sid) + " is not defined");
   }
-  if (!found) throw InputError(model.source + ": case control: LOAD " + std::to_string(sid) + " is not defined");
   return f;
 }
 

@@ -108,11 +108,11 @@ struct Builder {
     insert_unique(m.grids, g.id, g, f);
   }
 
-  void cord2(const CardFields& f, CoordSystem::Type type) {
+  // CORD2R/C/S are resolved later (they may reference each other); the type comes from the name.
+  void cord2(const CardFields& f) {
     int id = positive_id(f, 1, "CID");
     if (m.coords.count(id)) f.fail(fmt::format("duplicate coordinate system {}", id));
     pending_cord2.emplace_back(id, &f.card());
-    (void)type;
   }
 
   void cord1r(const CardFields& f) {
@@ -866,9 +866,9 @@ Model build_model(const Deck& deck) {
   using Handler = std::function<void(const CardFields&)>;
   const std::map<std::string, Handler> handlers = {
       {"GRID", [&](const CardFields& f) { b.grid(f); }},
-      {"CORD2R", [&](const CardFields& f) { b.cord2(f, CoordSystem::Type::Rectangular); }},
-      {"CORD2C", [&](const CardFields& f) { b.cord2(f, CoordSystem::Type::Cylindrical); }},
-      {"CORD2S", [&](const CardFields& f) { b.cord2(f, CoordSystem::Type::Spherical); }},
+      {"CORD2R", [&](const CardFields& f) { b.cord2(f); }},
+      {"CORD2C", [&](const CardFields& f) { b.cord2(f); }},
+      {"CORD2S", [&](const CardFields& f) { b.cord2(f); }},
       {"CORD1R", [&](const CardFields& f) { b.cord1r(f); }},
       {"MAT1", [&](const CardFields& f) { b.mat1(f); }},
       {"PBAR", [&](const CardFields& f) { b.pbar(f); }},

@@ -89,6 +89,18 @@ struct MassDeck {
   }
 };
 
+// Hand total mass and centre of gravity of the point masses.
+template <class Points>
+std::pair<double, Vector3d> total_mass_and_cg(const Points& pm) {
+  double mass = 0;
+  Vector3d mc(0, 0, 0);
+  for (const auto& q : pm) {
+    mass += q.m;
+    mc += q.m * q.cg;
+  }
+  return {mass, mc / mass};
+}
+
 }  // namespace
 
 TEST(MassProperties, Conm2TotalMassCgAndInertiaAboutCg) {
@@ -97,13 +109,7 @@ TEST(MassProperties, Conm2TotalMassCgAndInertiaAboutCg) {
   auto g = core::assemble(m);
   auto p = core::mass_properties(m, g);
   auto pm = d.hand();
-  double mass = 0;
-  Vector3d mc(0, 0, 0);
-  for (const auto& q : pm) {
-    mass += q.m;
-    mc += q.m * q.cg;
-  }
-  Vector3d cg = mc / mass;
+  auto [mass, cg] = total_mass_and_cg(pm);
   EXPECT_NEAR(p.mass, mass, 1e-12 * mass) << "total mass: flexrom " << p.mass << ", hand " << mass;
   expect_vector_near(p.cg, cg, 1e-12 * cg.norm(), "cg");
   expect_matrix_near(p.inertia_cg, inertia_about(pm, cg), 1e-12, "inertia about cg");
@@ -123,13 +129,7 @@ TEST(MassProperties, GrdpntReferencePoint) {
   auto g = core::assemble(m);
   auto p = core::mass_properties(m, g);
   auto pm = d.hand();
-  double mass = 0;
-  Vector3d mc(0, 0, 0);
-  for (const auto& q : pm) {
-    mass += q.m;
-    mc += q.m * q.cg;
-  }
-  Vector3d cg = mc / mass;
+  auto [mass, cg] = total_mass_and_cg(pm);
   EXPECT_EQ(p.reference_grid, 2);
   expect_vector_near(p.reference, d.x[1], 0.0, "reference = GRID 2");
   expect_vector_near(p.cg, cg, 1e-12 * cg.norm(), "cg (independent of the reference)");

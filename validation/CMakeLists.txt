@@ -4,7 +4,9 @@ add_library(flexrom::validation ALIAS flexrom_validation)
 target_include_directories(flexrom_validation INTERFACE include)
 target_link_libraries(flexrom_validation INTERFACE flexrom::rom flexrom::core)
 
-add_executable(flexrom apps/flexrom_main.cpp)
+file(GLOB flexrom_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli/*.cpp)
+add_executable(flexrom apps/flexrom_main.cpp ${flexrom_cli_sources})
+target_include_directories(flexrom PRIVATE apps)
 target_link_libraries(flexrom PRIVATE flexrom::validation CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_options(flexrom PRIVATE ${flexrom_warnings})
 

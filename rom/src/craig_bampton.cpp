@@ -1,0 +1,333 @@
+// Craig–Bampton reduction with residual vectors and orthogonalization (METHODS.md §2).
+#include "flexrom/rom/craig_bampton.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "flexrom/core/block_krylov.h"
+#include "flexrom/core/errors.h"
+#include "flexrom/core/modal_solver.h"
+#include "cb_partition.h"
+
+namespace flexrom::rom {
+
+using core::SparseMatrix;
+using Mat = Eigen::MatrixXd;
+using Vec = Eigen::VectorXd;
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double hz(double lambda) { return std::copysign(std::sqrt(std::abs(lambda)), lambda) / (2 * std::numbers::pi); }
+
+// Median of diag(K_ii) / diag(M_ii): the scale of the interior's eigenvalues.
+double typical_eigenvalue(const Partition& p) {
+  std::vector<double> ratio;
+  Vec kd = p.K_ii.diagonal(), md = p.M_ii.diagonal();
+  for (long i = 0; i < kd.size(); ++i)
+    if (md[i] > 0 && kd[i] > 0) ratio.push_back(kd[i] / md[i]);
+  if (ratio.empty()) return 1.0;
+  std::nth_element(ratio.begin(), ratio.begin() + long(ratio.size() / 2), ratio.end());
+  return ratio[ratio.size() / 2];
+}
+
+// Fixed-interface modes K_ii φ = λ M_ii φ, the lowest `nev`, from the factor of K_ii (σ = 0:
+// K_ii is positive definite once the boundary is held). Small interiors go dense.
+struct InteriorModes {
+  Vec lambda;
+  Mat phi;
+  long operator_solves = 0, block_solves = 0;
+  std::string message;
+};
+
+InteriorModes interior_modes(const Partition& p, const core::Factorization& factor, long nev, double tolerance) {
+  InteriorModes out;
+  const long ni = p.n_interior();
+  nev = std::min(nev, ni);
+  if (nev <= 0) return out;
+  if (ni <= std::max<long>(400, 3 * nev)) {
+    core::ModalOptions mo;
+    mo.method = core::ModalOptions::Method::Dense;
+    mo.n_modes = int(nev);
+    mo.shift = 0.0;
+    core::Modes modes;
+    core::ModalSummary s = core::ModalSolver(mo).solve(p.K_ii, p.M_ii, modes);
+    if (!s.converged && modes.size() == 0) out.message = s.message;
+    out.lambda = modes.eigenvalues;
+    out.phi = modes.shapes;
+    return out;
+  }
+  core::BlockKrylovOptions bo;
+  bo.n_eigen = int(nev);
+  bo.tolerance = tolerance;
+  core::BlockKrylovResult br = core::block_krylov_eigen(factor, p.M_ii, bo);
+  out.operator_solves = br.vector_solves;
+  out.block_solves = br.block_solves;
+  if (!br.converged) {
+    out.message = fmt::format("fixed-interface modes did not converge in {} restarts", br.restarts);
+    return out;
+  }
+  // θ = 1/λ, descending θ = ascending λ.
+  out.lambda = br.theta.array().inverse().matrix();
+  out.phi = br.vectors;
+  return out;
+}
+
+// Residual vectors (METHODS.md §2, Nastran RESVEC): X = K_ii⁻¹ F_i, made M_ii-orthogonal to Φ
+// (twice, classical Gram–Schmidt), then the small problem (Xᵀ K_ii X) z = μ (Xᵀ M_ii X) z makes
+// them K- and M-orthogonal to each other: X Z with Zᵀ (Xᵀ M X) Z = I, Zᵀ (Xᵀ K X) Z = diag(μ).
+// Directions whose M-norm after the projection is below `drop` of the largest are dependent on
+// the modes (or on each other) and are dropped: they add nothing to the basis.
+struct ResidualVectors {
+  Vec mu;
+  Mat X;
+  long dropped = 0;
+};
+
+ResidualVectors residual_vectors(const Partition& p, const core::Factorization& factor, const Mat& F_i,
+                                 const Mat& phi, double drop) {
+  ResidualVectors out;
+  if (F_i.cols() == 0) return out;
+  Mat X = factor.solve(F_i);
+  for (int pass = 0; pass < 2 && phi.cols() > 0; ++pass) {
+    Mat MPhi = p.M_ii * phi;
+    X.noalias() -= phi * (MPhi.transpose() * X);
+  }
+  Mat MX = p.M_ii * X;
+  Mat G = X.transpose() * MX;
+  G = 0.5 * (G + G.transpose());
+  // Scale so that "relative M-norm" compares the projected vectors with the unprojected ones.
+  Eigen::SelfAdjointEigenSolver<Mat> eg(G);
+  Mat Xraw = factor.solve(F_i);
+  double ref = (Xraw.transpose() * (p.M_ii * Xraw)).diagonal().maxCoeff();
+  std::vector<long> keep;
+  for (long k = 0; k < G.rows(); ++k)
+    if (eg.eigenvalues()[k] > drop * ref) keep.push_back(k);
+  out.dropped = G.rows() - long(keep.size());
+  if (keep.empty()) return out;
+  Mat B(G.rows(), long(keep.size()));
+  for (size_t k = 0; k < keep.size(); ++k)
+    B.col(long(k)) = eg.eigenvectors().col(keep[k]) / std::sqrt(eg.eigenvalues()[keep[k]]);
+  X = X * B;  // M-orthonormal
+  Mat KX = p.K_ii * X;
+  Mat H = X.transpose() * KX;
+  Eigen::SelfAdjointEigenSolver<Mat> eh(0.5 * (H + H.transpose()));
+  out.X = X * eh.eigenvectors();
+  out.mu = eh.eigenvalues();
+  return out;
+}
+
+}  // namespace
+
+std::string CraigBamptonOptions::validate() const {
+  if (boundary.empty()) return "no boundary DOFs: name them (ASET/ASET1 in the deck, or --boundary)";
+  if (n_modes < 0) return "the number of modes must not be negative";
+  if (f_cut_hz && !(*f_cut_hz > 0)) return "the cut-off frequency must be positive";
+  if (!(resvec_drop > 0 && resvec_drop < 1)) return "resvec_drop must lie in (0, 1)";
+  if (!(tolerance > 0 && tolerance < 1)) return "tolerance must lie in (0, 1)";
+  if (first_spoint < 1) return "the first SPOINT id must be positive";
+  return {};
+}
+
+std::string CraigBamptonSummary::report() const {
+  std::string s = fmt::format("Craig–Bampton: {} a-set DOFs = {} boundary + {} interior; kept {} fixed-interface "
+                              "modes and {} residual vectors",
+                              n_aset, n_boundary, n_interior, n_modes, n_resvec);
+  if (resvec_dropped) s += fmt::format(" ({} dependent residual vectors dropped)", resvec_dropped);
+  s += fmt::format("\n  K_ii factorization {:.3f} s, constraint modes {:.3f} s, fixed-interface modes {:.3f} s",
+                   factor_seconds, constraint_mode_seconds, modes_seconds);
+  if (operator_solves) s += fmt::format(" ({} right-hand sides in {} block solves)", operator_solves, block_solves);
+  s += fmt::format(", residual vectors {:.3f} s, reduced matrices {:.3f} s; total {:.3f} s", resvec_seconds,
+                   reduce_seconds, total_seconds);
+  if (n_modes) s += fmt::format("\n  largest fixed-interface mode residual {:.1e}", max_mode_residual);
+  return s;
+}
+
+std::vector<DofRef> deck_boundary(const core::Model& model) {
+  return std::vector<DofRef>(model.aset.begin(), model.aset.end());
+}
+
+std::vector<DofRef> grid_dofs(const core::ReducedSystem& a, const core::StructuralMatrices& g,
+                              const std::vector<int>& grids) {
+  std::vector<DofRef> out;
+  for (int gid : grids) {
+    if (g.gset.index(gid, 1) < 0) throw InputError(fmt::format("GRID {} is not in the model", gid));
+    for (int c = 1; c <= 6; ++c)
+      if (a.aset.index(gid, c) >= 0) out.push_back({gid, c});
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+ReducedModel craig_bampton(const Component& c, const CraigBamptonOptions& o, CraigBamptonSummary& s) {
+  auto t_start = std::chrono::steady_clock::now();
+  s = {};
+  if (auto msg = o.validate(); !msg.empty()) throw InputError("Craig–Bampton: " + msg);
+  auto step = [&](const std::string& what) {
+    if (o.progress) o.progress(what);
+  };
+
+  // 1. Partition the a-set into boundary and interior (cb_partition.h).
+  Partition p = partition(c.a, o.boundary);
+  s.n_aset = c.a.aset.size();
+  s.n_boundary = p.n_boundary();
+  s.n_interior = p.n_interior();
+
+  // 2. One factorization of K_ii (positive definite when the boundary holds the component).
+  step("factorizing K_ii");
+  core::Factorization factor;
+  core::FactorizationSummary fs = factor.factorize(p.K_ii, o.factorization);
+  s.factor_seconds = fs.seconds;
+  if (!fs.ok) {
+    s.failed_dof = fs.failed_column >= 0 ? p.interior[size_t(fs.failed_column)] : -1;
+    s.message = "K_ii (boundary held fixed) is singular: the boundary DOFs do not hold the component's rigid-body "
+                "motion, or the interior has a mechanism";
+    if (s.failed_dof >= 0) s.message += " (first zero pivot at " + c.a.aset.describe(s.failed_dof) + ")";
+    return {};
+  }
+
+  // 3. Constraint modes Ψ = −K_ii⁻¹ K_ib (one block solve for all boundary DOFs).
+  step("constraint modes");
+  auto t = std::chrono::steady_clock::now();
+  Mat psi = -factor.solve(Mat(p.K_ib));
+  s.constraint_mode_seconds = seconds_since(t);
+
+  // 4. Fixed-interface modes, the lowest n or all below f_cut (requested in growing batches).
+  t = std::chrono::steady_clock::now();
+  InteriorModes modes;
+  if (o.f_cut_hz) {
+    double lambda_cut = std::pow(2 * std::numbers::pi * *o.f_cut_hz, 2);
+    for (long nev = std::max<long>(o.n_modes, 10);; nev *= 2) {
+      step(fmt::format("fixed-interface modes below {:g} Hz ({} requested)", *o.f_cut_hz, nev));
+      modes = interior_modes(p, factor, nev, o.tolerance);
+      if (!modes.message.empty() || modes.lambda.size() < nev || modes.lambda.maxCoeff() > lambda_cut) break;
+    }
+    long keep = 0;
+    while (keep < modes.lambda.size() && modes.lambda[keep] <= lambda_cut) ++keep;
+    modes.lambda.conservativeResize(keep);
+    modes.phi.conservativeResize(Eigen::NoChange, keep);
+  } else {
+    // With n = 0 the lowest mode is still computed: it is the mechanism check below.
+    step(fmt::format("{} fixed-interface modes", o.n_modes));
+    modes = interior_modes(p, factor, std::max(o.n_modes, 1), o.tolerance);
+  }
+  if (!modes.message.empty()) {
+    s.message = modes.message;
+    return {};
+  }
+  // A boundary that does not hold the rigid-body motion leaves K_ii singular in exact arithmetic;
+  // in floating point the factorization often succeeds with a round-off pivot, and the lowest
+  // fixed-interface eigenvalue is then round-off too. Below 1e-8 of the interior's typical
+  // K/M ratio it is a mechanism; the DOF that moves most in it is named.
+  if (modes.lambda.size() && modes.lambda[0] < 1e-8 * typical_eigenvalue(p)) {
+    long k;
+    modes.phi.col(0).cwiseAbs().maxCoeff(&k);
+    s.failed_dof = p.interior[size_t(k)];
+    s.message = fmt::format("K_ii (boundary held fixed) is singular: the boundary DOFs do not hold the component's "
+                            "rigid-body motion, or the interior has a mechanism (lowest fixed-interface eigenvalue "
+                            "{:.3g}; the mode moves {} most)",
+                            modes.lambda[0], c.a.aset.describe(s.failed_dof));
+    return {};
+  }
+  if (o.n_modes == 0 && !o.f_cut_hz) {
+    modes.lambda.resize(0);
+    modes.phi.resize(p.n_interior(), 0);
+  }
+  s.modes_seconds = seconds_since(t);
+  s.operator_solves = modes.operator_solves;
+  s.block_solves = modes.block_solves;
+  s.n_modes = modes.lambda.size();
+  if (s.n_modes) {
+    Vec res = core::eigen_residuals(p.K_ii, p.M_ii, modes.phi, modes.lambda, 0.0);
+    s.max_mode_residual = res.maxCoeff();
+  }
+
+  // 5. Residual vectors for unit loads at the named DOFs (their interior part; a load on a
+  //    boundary DOF needs none: the constraint modes carry it exactly).
+  t = std::chrono::steady_clock::now();
+  step("residual vectors");
+  Mat F_i = interior_unit_loads(c, p, o.resvec);
+  ResidualVectors rv = residual_vectors(p, factor, F_i, modes.phi, o.resvec_drop);
+  s.resvec_seconds = seconds_since(t);
+  s.n_resvec = rv.X.cols();
+  s.resvec_dropped = rv.dropped;
+
+  // 6. Reduced matrices (METHODS.md §2), with Φ_all = [Φ, X] and Λ_all = diag(λ, μ):
+  //    K_r = diag(K_bb + K_bi Ψ, Λ_all)
+  //    M_bb = M_bb + M_bi Ψ + Ψᵀ M_ib + Ψᵀ M_ii Ψ,  M_bm = (M_bi + Ψᵀ M_ii) Φ_all,  M_mm = I.
+  t = std::chrono::steady_clock::now();
+  step("reduced matrices");
+  const long nb = p.n_boundary(), nm = s.n_modes + s.n_resvec;
+  Mat phi_all(p.n_interior(), nm);
+  phi_all << modes.phi, rv.X;
+  Vec lambda_all(nm);
+  lambda_all << modes.lambda, rv.mu;
+
+  ReducedModel r;
+  r.K = Mat::Zero(nb + nm, nb + nm);
+  r.M = Mat::Zero(nb + nm, nb + nm);
+  Mat Kib_t = Mat(p.K_ib).transpose();
+  r.K.topLeftCorner(nb, nb) = p.K_bb + Kib_t * psi;
+  r.K.bottomRightCorner(nm, nm) = lambda_all.asDiagonal();
+  Mat Mii_psi = p.M_ii * psi;
+  Mat Mbi_psi = Mat(p.M_ib).transpose() * psi;
+  r.M.topLeftCorner(nb, nb) = p.M_bb + Mbi_psi + Mbi_psi.transpose() + psi.transpose() * Mii_psi;
+  Mat Mbm = Mat(p.M_ib).transpose() * phi_all + Mii_psi.transpose() * phi_all;
+  r.M.topRightCorner(nb, nm) = Mbm;
+  r.M.bottomLeftCorner(nm, nb) = Mbm.transpose();
+  r.M.bottomRightCorner(nm, nm).setIdentity();
+  r.K = 0.5 * (r.K + r.K.transpose()).eval();
+  r.M = 0.5 * (r.M + r.M.transpose()).eval();
+
+  for (long k = 0; k < nb; ++k) r.coordinates.push_back({ReducedModel::Kind::Boundary, c.a.aset.dof(p.boundary[size_t(k)])});
+  for (long k = 0; k < nm; ++k)
+    r.coordinates.push_back({k < s.n_modes ? ReducedModel::Kind::Modal : ReducedModel::Kind::Residual,
+                             DofRef{o.first_spoint + int(k), 0}});
+  r.fixed_interface_hz = modes.lambda.unaryExpr(&hz);
+  r.residual_hz = rv.mu.unaryExpr(&hz);
+
+  // 7. Recovery rows u_out = R q for the output grids (METHODS.md §2 "Recovery").
+  recovery_rows(c, p, psi, phi_all, o.output_grids, r);
+
+  // 8. Orthogonalization: K_r z = λ M_r z (M_r is positive definite; K_r may be singular for a
+  //    free-free component: its rigid-body modes come out at λ ≈ 0).
+  if (o.orthogonalize) {
+    step("orthogonalization");
+    Eigen::GeneralizedSelfAdjointEigenSolver<Mat> es(r.K, r.M);
+    if (es.info() != Eigen::Success) {
+      s.message = "orthogonalization: the reduced mass matrix is not positive definite";
+      return {};
+    }
+    r.orthogonal_hz = es.eigenvalues().unaryExpr(&hz);
+    r.orthogonal_basis = es.eigenvectors();
+  }
+  s.reduce_seconds = seconds_since(t);
+
+  for (const auto& co : r.coordinates)
+    if (co.kind == ReducedModel::Kind::Boundary) r.grids[co.dof.grid] = {};
+  for (const auto& d : r.output_dofs) r.grids[d.grid] = {};
+  for (auto& [id, info] : r.grids) {
+    const core::Grid& g = c.model.grids.at(id);
+    info = {g.x, g.cd};
+  }
+  r.provenance["source"] = c.model.source;
+  r.provenance["producer"] = "flexrom reduce cb";
+  r.provenance["method"] = "Craig-Bampton (METHODS.md 2)";
+  r.provenance["boundary_dofs"] = std::to_string(nb);
+  r.provenance["fixed_interface_modes"] = std::to_string(s.n_modes);
+  r.provenance["residual_vectors"] = std::to_string(s.n_resvec);
+  s.total_seconds = seconds_since(t_start);
+  s.ok = true;
+  return r;
+}
+
+}  // namespace flexrom::rom

@@ -3,6 +3,7 @@
 //   flexrom mass   MODEL.bdf [--grid G] [--json]
 //   flexrom static MODEL.bdf [--nodes 1,31] [-o OUT.h5] [--json]
 //   flexrom run    MODEL.bdf            (the deck's SOL 101 / SOL 103 with its case control)
+//   flexrom reduce cb MODEL.bdf --boundary ... -n N [--resvec GRIDS] -o OUT.h5
 // Exit status: 0 ok, 2 bad input (file:line: card id: what), 3 numerical failure.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
       cli::add_mass_command(app),
       cli::add_static_command(app),
       cli::add_run_command(app),
+      cli::add_reduce_command(app),
   };
   try {
     app.parse(argc, argv);

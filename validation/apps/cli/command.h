@@ -11,6 +11,10 @@
 #include "flexrom/core/model.h"
 #include "flexrom/core/structural_matrices.h"
 
+namespace flexrom {
+using core::DofRef;
+}
+
 namespace flexrom::core {
 class H5Writer;
 }
@@ -47,6 +51,7 @@ Command add_modes_command(CLI::App& app);
 Command add_mass_command(CLI::App& app);
 Command add_static_command(CLI::App& app);
 Command add_run_command(CLI::App& app);
+Command add_reduce_command(CLI::App& app);
 
 // The SOL 103 / SOL 101 runs that `run` dispatches to.
 struct ModesArgs {

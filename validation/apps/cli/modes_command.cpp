@@ -1,4 +1,4 @@
-// flexrom modes MODEL [-n N] [-o OUT.h5] [--json] [--method block|lanczos|dense]
+// flexrom modes MODEL|REDUCED.h5 [-n N] [-o OUT.h5] [--json] [--method block|lanczos|dense]
 #include <fmt/format.h>
 
 #include <iostream>
@@ -8,26 +8,138 @@
 #include "flexrom/core/analysis.h"
 #include "flexrom/core/hdf5_io.h"
 #include "flexrom/core/mass_properties.h"
+#include "flexrom/core/modal_solver.h"
+#include "flexrom/rom/reduced_model.h"
 
 namespace flexrom::cli {
 
 using nlohmann::json;
 
+namespace {
+
+// What the frequency table, the JSON object and the HDF5 file need, from a deck or a reduced model.
+struct ModesResult {
+  std::string source;
+  core::Modes modes;
+  Eigen::MatrixXd shapes;  // on `dofs`
+  core::DofMap dofs;
+  core::ModalSummary summary;
+  long solved_dofs = 0;
+  std::optional<double> mass;
+  std::string constraints;  // one line on the constraints, for the terminal
+  long autospc = 0;
+  std::string producer = "flexrom modes";
+};
+
+void progress_line(int restart, int converged, double worst) {
+  fmt::print(stderr, "\r  block Krylov: restart {:3d}, {:4d} modes converged, worst residual {:.1e} ", restart,
+             converged, worst);
+}
+
+void set_method(core::ModalOptions& o, const ModesArgs& args) {
+  if (args.method == "lanczos") o.method = core::ModalOptions::Method::Lanczos;
+  if (args.method == "dense") o.method = core::ModalOptions::Method::Dense;
+  o.block_size = args.block_size;
+}
+
+int report_modes(const Common& c, const ModesResult& r) {
+  const core::ModalSummary& s = r.summary;
+  const core::Modes& modes = r.modes;
+  if (!c.output.empty()) {
+    core::H5Writer h5(c.output);
+    h5.group("/modes");
+    h5.group("/dofs");
+    h5.write("/modes/frequencies_hz", modes.frequencies_hz);
+    h5.write("/modes/eigenvalues", modes.eigenvalues);
+    h5.write("/modes/residuals", modes.residuals);
+    h5.write("/modes/shapes", r.shapes);
+    write_dof_map(h5, r.dofs, "/dofs");
+    h5.attribute("/", "source", r.source);
+    h5.attribute("/", "producer", r.producer);
+    h5.attribute("/modes", "normalization", "mass (phi^T M phi = 1)");
+    h5.attribute("/modes", "shift", s.shift);
+    h5.commit();
+  }
+  if (c.json) {
+    json j;
+    j["model"] = r.source;
+    j["frequencies_hz"] = std::vector<double>(modes.frequencies_hz.data(), modes.frequencies_hz.data() + modes.size());
+    j["mass"] = r.mass ? json(*r.mass) : json(nullptr);
+    j["dofs"] = r.solved_dofs;
+    j["max_residual"] = s.max_residual;
+    j["shift"] = s.shift;
+    j["factor_seconds"] = s.factor_seconds;
+    j["solve_seconds"] = s.solve_seconds;
+    j["operator_seconds"] = s.operator_seconds;
+    j["operator_solves"] = s.operator_solves;
+    j["block_solves"] = s.block_solves;
+    j["method"] = s.method;
+    if (r.autospc) j["autospc_dofs"] = r.autospc;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  say(c, fmt::format("{}: {}\n", r.source, r.constraints));
+  say(c, fmt::format("{} modes by {} (shift {:.4g}, {} restarts, {} right-hand sides in {} block solves; "
+                     "factorization {:.3f} s, solves {:.3f} s, rest {:.3f} s)\n", modes.size(), s.method,
+                     s.shift, s.iterations, s.operator_solves, s.block_solves,
+                     s.factor_seconds, s.operator_seconds,
+                     s.solve_seconds - s.operator_seconds));
+  say(c, "  mode      frequency [Hz]     eigenvalue      residual\n");
+  for (long i = 0; i < modes.size(); ++i)
+    say(c, fmt::format("  {:4d}  {:18.6f}  {:14.6e}  {:10.2e}\n", i + 1, modes.frequencies_hz[i],
+                       modes.eigenvalues[i], modes.residuals[i]));
+  if (r.mass) say(c, fmt::format("total mass {:.6g}\n", *r.mass));
+  if (!c.output.empty()) say(c, fmt::format("wrote {}\n", c.output));
+  return 0;
+}
+
+// A reduced model (flexrom reduce): its own eigenproblem (K_r, M_r), boundary free.
+int run_modes_reduced(const Common& c, const ModesArgs& args) {
+  rom::ReducedModel rm = rom::read_reduced_model(c.model);
+  core::StructuralMatrices s = rm.as_structural();
+  core::ModalOptions o;
+  set_method(o, args);
+  o.n_modes = int(std::min<long>(args.n_modes.value_or(10), rm.size()));
+  ModesResult r;
+  r.source = c.model;
+  r.summary = core::ModalSolver(o).solve(s.K, s.M, r.modes);
+  if (!r.summary.converged) {
+    fmt::print(stderr, "error: {}: modes: {}\n", c.model, r.summary.message);
+    return 3;
+  }
+  r.shapes = r.modes.shapes;
+  r.dofs = s.gset;
+  r.solved_dofs = rm.size();
+  // Total mass: the reduced mass of a rigid x translation of the boundary (exact: the constraint
+  // modes carry rigid-body motion), when every boundary grid displaces in basic axes.
+  bool basic = true;
+  Eigen::VectorXd ux = Eigen::VectorXd::Zero(rm.size());
+  for (long k = 0; k < rm.size(); ++k) {
+    const auto& co = rm.coordinates[size_t(k)];
+    if (co.kind != rom::ReducedModel::Kind::Boundary) continue;
+    auto g = rm.grids.find(co.dof.grid);
+    basic &= g != rm.grids.end() && g->second.cd == 0;
+    if (co.dof.component == 1) ux[k] = 1;
+  }
+  if (basic && ux.any()) r.mass = ux.dot(rm.M * ux);
+  r.constraints = fmt::format("reduced model, {} coordinates ({} boundary, {} modal, {} residual), boundary free",
+                              rm.size(), rm.count(rom::ReducedModel::Kind::Boundary),
+                              rm.count(rom::ReducedModel::Kind::Modal), rm.count(rom::ReducedModel::Kind::Residual));
+  r.producer = "flexrom modes (reduced model)";
+  return report_modes(c, r);
+}
+
+}  // namespace
+
 int run_modes(const Common& c, const ModesArgs& args) {
+  if (rom::is_reduced_model_file(c.model)) return run_modes_reduced(c, args);
   core::Model m = load_model(c);
   core::ModalAnalysisOptions opt;
   opt.n_modes = args.n_modes;
-  opt.solver.block_size = args.block_size;
-  if (show_progress(c))
-    opt.solver.progress = [](int restart, int converged, double worst) {
-      fmt::print(stderr, "\r  block Krylov: restart {:3d}, {:4d} modes converged, worst residual {:.1e} ", restart,
-                 converged, worst);
-    };
-  if (args.method == "lanczos") opt.solver.method = core::ModalOptions::Method::Lanczos;
-  if (args.method == "dense") opt.solver.method = core::ModalOptions::Method::Dense;
+  set_method(opt.solver, args);
+  if (show_progress(c)) opt.solver.progress = progress_line;
   core::ModalAnalysis a = core::run_modes(m, opt);
   if (opt.solver.progress) fmt::print(stderr, "\n");
-  core::MassProperties mp = core::mass_properties(m, a.g);
   if (!a.summary.converged) {
     std::string where = a.summary.failed_dof >= 0 && a.summary.failed_dof < a.reduced.aset.size()
                             ? " (first zero pivot at " + a.reduced.aset.describe(a.summary.failed_dof) + ")"
@@ -35,60 +147,24 @@ int run_modes(const Common& c, const ModesArgs& args) {
     fmt::print(stderr, "error: {}: modes: {}{}\n", c.model, a.summary.message, where);
     return 3;
   }
-  if (!c.output.empty()) {
-    core::H5Writer h5(c.output);
-    h5.group("/modes");
-    h5.group("/dofs");
-    h5.write("/modes/frequencies_hz", a.modes.frequencies_hz);
-    h5.write("/modes/eigenvalues", a.modes.eigenvalues);
-    h5.write("/modes/residuals", a.modes.residuals);
-    h5.write("/modes/shapes", a.shapes_g);
-    write_dof_map(h5, a.g.gset, "/dofs");
-    h5.attribute("/", "source", m.source);
-    h5.attribute("/", "producer", "flexrom modes");
-    h5.attribute("/modes", "normalization", "mass (phi^T M phi = 1)");
-    h5.attribute("/modes", "shift", a.summary.shift);
-    h5.commit();
-  }
-  if (c.json) {
-    json j;
-    j["model"] = m.source;
-    j["frequencies_hz"] = std::vector<double>(a.modes.frequencies_hz.data(), a.modes.frequencies_hz.data() + a.modes.size());
-    j["mass"] = mp.mass;
-    j["dofs"] = a.reduced.aset.size();
-    j["max_residual"] = a.summary.max_residual;
-    j["shift"] = a.summary.shift;
-    j["factor_seconds"] = a.summary.factor_seconds;
-    j["solve_seconds"] = a.summary.solve_seconds;
-    j["operator_seconds"] = a.summary.operator_seconds;
-    j["operator_solves"] = a.summary.operator_solves;
-    j["block_solves"] = a.summary.block_solves;
-    j["method"] = a.summary.method;
-    if (!a.reduced.summary.autospc.empty()) j["autospc_dofs"] = a.reduced.summary.autospc.size();
-    std::cout << j.dump(2) << "\n";
-    return 0;
-  }
-  say(c, fmt::format("{}: {}\n", m.source, a.reduced.summary.report()));
-  say(c, fmt::format("{} modes by {} (shift {:.4g}, {} restarts, {} right-hand sides in {} block solves; "
-                     "factorization {:.3f} s, solves {:.3f} s, rest {:.3f} s)\n", a.modes.size(), a.summary.method,
-                     a.summary.shift, a.summary.iterations, a.summary.operator_solves, a.summary.block_solves,
-                     a.summary.factor_seconds, a.summary.operator_seconds,
-                     a.summary.solve_seconds - a.summary.operator_seconds));
-  say(c, "  mode      frequency [Hz]     eigenvalue      residual\n");
-  for (long i = 0; i < a.modes.size(); ++i)
-    say(c, fmt::format("  {:4d}  {:18.6f}  {:14.6e}  {:10.2e}\n", i + 1, a.modes.frequencies_hz[i],
-                       a.modes.eigenvalues[i], a.modes.residuals[i]));
-  say(c, fmt::format("total mass {:.6g}\n", mp.mass));
-  if (!c.output.empty()) say(c, fmt::format("wrote {}\n", c.output));
-  return 0;
+  ModesResult r;
+  r.source = m.source;
+  r.modes = std::move(a.modes);
+  r.shapes = std::move(a.shapes_g);
+  r.dofs = a.g.gset;
+  r.summary = a.summary;
+  r.solved_dofs = a.reduced.aset.size();
+  r.mass = core::mass_properties(m, a.g).mass;
+  r.constraints = a.reduced.summary.report();
+  r.autospc = long(a.reduced.summary.autospc.size());
+  return report_modes(c, r);
 }
-
 
 Command add_modes_command(CLI::App& app) {
   auto c = std::make_shared<Common>();
   auto a = std::make_shared<ModesArgs>();
   auto* sub = app.add_subcommand("modes", "normal modes (SOL 103): frequency table, mode shapes");
-  c->add_to(sub);
+  c->add_to(sub, "Nastran bulk data file, or a reduced model (HDF5) from flexrom reduce");
   sub->add_option("-n,--modes", a->n_modes, "number of modes (default: EIGRL ND, else 10)")->check(CLI::PositiveNumber);
   sub->add_option("-o,--output", c->output, "HDF5 results file");
   sub->add_option("--method", a->method, "eigensolver: block (block shift-invert Krylov), lanczos (Spectra), dense")

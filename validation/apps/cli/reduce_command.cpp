@@ -1,0 +1,264 @@
+// flexrom reduce cb MODEL.bdf [--boundary 1,21/123] [-n N | --fcut HZ] [--resvec GRIDS]
+//                  [--output-grids GRIDS] [--check-grid G] [--dmig FILE] -o OUT.h5 [--json]
+// Craig–Bampton reduction (METHODS.md §2) with its validation: the full model's modes beside the
+// reduced model's (same constraints, boundary free), and the static check of [CB] Eq. 3.
+#include <fmt/format.h>
+
+#include <ctime>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli/command.h"
+#include "flexrom/core/analysis.h"
+#include "flexrom/core/errors.h"
+#include "flexrom/core/modal_solver.h"
+#include "flexrom/rom/cb_validation.h"
+#include "flexrom/rom/craig_bampton.h"
+
+namespace flexrom::cli {
+
+using nlohmann::json;
+
+namespace {
+
+struct ReduceArgs {
+  std::string boundary, resvec, output_grids, dmig;
+  int n_modes = 20;
+  std::optional<double> f_cut_hz;
+  std::optional<int> spc;
+  int first_spoint = 900001;
+  int check_grid = 0;
+  int compare_modes = 10;
+  bool no_check = false;
+};
+
+// "1,21/123,30:40/456": grids (ranges allowed) with optional components after '/'.
+std::vector<DofRef> parse_boundary(const std::string& spec, const core::ReducedSystem& a,
+                                   const core::StructuralMatrices& g) {
+  std::vector<DofRef> out;
+  std::stringstream ss(spec);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    size_t slash = item.find('/');
+    std::vector<int> grids = parse_id_list(item.substr(0, slash), "--boundary");
+    if (slash == std::string::npos) {
+      auto d = rom::grid_dofs(a, g, grids);
+      out.insert(out.end(), d.begin(), d.end());
+      continue;
+    }
+    std::string comps = item.substr(slash + 1);
+    if (comps.empty() || comps.find_first_not_of("123456") != std::string::npos)
+      throw InputError("--boundary: components of '" + item + "' must be digits 1-6");
+    for (int gid : grids)
+      for (char ch : comps) out.push_back({gid, ch - '0'});
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+// The interior grid farthest from the boundary grids' centroid (the natural load point).
+int farthest_interior_grid(const core::Model& m, const std::vector<DofRef>& boundary) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  std::set<int> bgrids;
+  for (const auto& d : boundary) bgrids.insert(d.grid);
+  for (int g : bgrids) c += m.grids.at(g).x;
+  c /= double(std::max<size_t>(bgrids.size(), 1));
+  int best = 0;
+  double dist = -1;
+  for (const auto& [id, g] : m.grids)
+    if (!bgrids.count(id) && (g.x - c).norm() > dist) {
+      dist = (g.x - c).norm();
+      best = id;
+    }
+  return best;
+}
+
+std::string now_utc() {
+  std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+std::vector<double> to_std(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+int run_reduce_cb(const Common& c, const ReduceArgs& args) {
+  core::Model m = load_model(c);
+  core::StructuralMatrices g = core::assemble(m);
+  core::ConstraintOptions co;
+  co.spc_set = args.spc ? args.spc : core::case_spc(m);
+  core::ReducedSystem a = core::apply_constraints(m, g, co);
+
+  rom::CraigBamptonOptions o;
+  o.boundary = args.boundary.empty() ? rom::deck_boundary(m) : parse_boundary(args.boundary, a, g);
+  if (o.boundary.empty())
+    throw InputError(c.model + ": no boundary DOFs: the deck has no ASET/ASET1 and --boundary was not given");
+  o.n_modes = args.n_modes;
+  o.f_cut_hz = args.f_cut_hz;
+  o.first_spoint = args.first_spoint;
+  std::vector<int> resvec_grids = args.resvec.empty() ? std::vector<int>{} : parse_id_list(args.resvec, "--resvec");
+  if (!resvec_grids.empty()) o.resvec = rom::grid_dofs(a, g, resvec_grids);
+  std::set<int> outputs;
+  for (const auto& d : o.boundary) outputs.insert(d.grid);
+  for (int gid : resvec_grids) outputs.insert(gid);
+  if (!args.output_grids.empty())
+    for (int gid : parse_id_list(args.output_grids, "--output-grids")) outputs.insert(gid);
+  int check_grid = args.no_check ? 0 : (args.check_grid ? args.check_grid : farthest_interior_grid(m, o.boundary));
+  if (check_grid) {
+    if (!m.grids.count(check_grid)) throw InputError(fmt::format("--check-grid: GRID {} is not in {}", check_grid, c.model));
+    outputs.insert(check_grid);
+  }
+  o.output_grids.assign(outputs.begin(), outputs.end());
+  if (show_progress(c)) o.progress = [](const std::string& s) { fmt::print(stderr, "  {}\n", s); };
+
+  rom::CraigBamptonSummary s;
+  rom::ReducedModel r = rom::craig_bampton({m, g, a}, o, s);
+  if (!s.ok) {
+    fmt::print(stderr, "error: {}: reduce cb: {}\n", c.model, s.message);
+    return 3;
+  }
+  r.provenance["created"] = now_utc();
+  r.provenance["spc_set"] = co.spc_set ? std::to_string(*co.spc_set) : "none";
+
+  // Validation 1: the full model's lowest modes (same constraints, boundary free) beside the
+  // reduced model's (its orthogonalized frequencies).
+  json jval = json::object();
+  std::vector<std::array<double, 3>> mode_rows;
+  if (!args.no_check && args.compare_modes > 0) {
+    core::ModalOptions mo;
+    mo.n_modes = int(std::min<long>(args.compare_modes, r.size()));
+    core::Modes full;
+    core::ModalSummary ms = core::ModalSolver(mo).solve(a.K, a.M, full);
+    if (!ms.converged) {
+      fmt::print(stderr, "error: {}: reduce cb: full-model modes for the check: {}\n", c.model, ms.message);
+      return 3;
+    }
+    double first_elastic = 0;
+    for (long k = 0; k < full.size(); ++k)
+      if (full.frequencies_hz[k] > 1e-3 * full.frequencies_hz.maxCoeff()) {
+        first_elastic = full.frequencies_hz[k];
+        break;
+      }
+    for (long k = 0; k < full.size() && k < r.orthogonal_hz.size(); ++k) {
+      double ff = full.frequencies_hz[k], fr = r.orthogonal_hz[k];
+      // rigid-body modes: the error is not meaningful; report it against the first elastic mode
+      double err = std::abs(ff) > 1e-4 * first_elastic ? (fr - ff) / ff * 100 : (fr - ff) / first_elastic * 100;
+      mode_rows.push_back({ff, fr, err});
+    }
+    json jm = json::array();
+    for (const auto& row : mode_rows) jm.push_back({{"full_hz", row[0]}, {"reduced_hz", row[1]}, {"error_percent", row[2]}});
+    jval["modes"] = jm;
+  }
+  // Validation 2: [CB] Eq. 3 at the check grid, 1000 along (1,1,1)/√3, with and without the
+  // residual vectors (the modal block of K_r is diagonal, so dropping them leaves the modal
+  // coordinates unchanged: one reduced solve gives both).
+  std::optional<rom::StaticCheck> sc, sc_nores;
+  if (check_grid) {
+    rom::StaticCheckOptions so;
+    so.load_grid = check_grid;
+    sc = rom::check_static({m, g, a}, r, o.boundary, so);
+    if (r.count(rom::ReducedModel::Kind::Residual)) {
+      rom::ReducedModel plain = r;
+      for (long k = 0; k < plain.size(); ++k)
+        if (plain.coordinates[size_t(k)].kind == rom::ReducedModel::Kind::Residual) plain.recovery.col(k).setZero();
+      sc_nores = rom::check_static({m, g, a}, plain, o.boundary, so);
+    }
+    if (!sc->ok) {
+      fmt::print(stderr, "error: {}: reduce cb: static check: {}\n", c.model, sc->message);
+      return 3;
+    }
+    json js = {{"grid", check_grid},
+               {"force", 1000.0},
+               {"direction", {so.direction.x(), so.direction.y(), so.direction.z()}},
+               {"d_full", sc->d_full.norm()},
+               {"d_reduced", sc->d_red.norm()},
+               {"delta_d_percent", sc->delta_d_percent}};
+    if (sc_nores) js["delta_d_percent_without_resvec"] = sc_nores->delta_d_percent;
+    jval["static"] = js;
+  }
+
+  if (!c.output.empty()) rom::write_reduced_model(r, c.output);
+  if (!args.dmig.empty()) rom::write_dmig(r, args.dmig);
+
+  if (c.json) {
+    json j;
+    j["model"] = m.source;
+    j["boundary_dofs"] = s.n_boundary;
+    j["interior_dofs"] = s.n_interior;
+    j["modes"] = s.n_modes;
+    j["residual_vectors"] = s.n_resvec;
+    j["residual_vectors_dropped"] = s.resvec_dropped;
+    j["reduced_size"] = r.size();
+    j["fixed_interface_hz"] = to_std(r.fixed_interface_hz);
+    j["residual_hz"] = to_std(r.residual_hz);
+    j["orthogonal_hz"] = to_std(r.orthogonal_hz);
+    j["max_mode_residual"] = s.max_mode_residual;
+    j["factor_seconds"] = s.factor_seconds;
+    j["total_seconds"] = s.total_seconds;
+    j["validation"] = jval;
+    if (!c.output.empty()) j["output"] = c.output;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  say(c, fmt::format("{}: {}\n", m.source, a.summary.report()));
+  say(c, s.report() + "\n");
+  say(c, "  fixed-interface modes        residual vectors\n");
+  long rows = std::max(r.fixed_interface_hz.size(), r.residual_hz.size());
+  for (long k = 0; k < rows; ++k) {
+    std::string left = k < r.fixed_interface_hz.size() ? fmt::format("  {:4d} {:14.6f} Hz", k + 1, r.fixed_interface_hz[k])
+                                                       : std::string(24, ' ');
+    std::string right = k < r.residual_hz.size() ? fmt::format("     {:4d} {:14.6f} Hz", k + 1, r.residual_hz[k]) : "";
+    say(c, left + right + "\n");
+  }
+  say(c, fmt::format("orthogonalized basis: {} modes (boundary free)\n", r.orthogonal_hz.size()));
+  if (!mode_rows.empty()) {
+    say(c, "  mode     full model [Hz]   reduced [Hz]      error\n");
+    for (size_t k = 0; k < mode_rows.size(); ++k)
+      say(c, fmt::format("  {:4d}  {:16.6f}  {:14.6f}  {:9.4f} %\n", k + 1, mode_rows[k][0], mode_rows[k][1],
+                         mode_rows[k][2]));
+  }
+  for (long k = long(mode_rows.size()); k < r.orthogonal_hz.size(); ++k)
+    say(c, fmt::format("  {:4d}  {:>16}  {:14.6f}\n", k + 1, "", r.orthogonal_hz[k]));
+  if (sc) {
+    say(c, fmt::format("static check ([CB] Eq. 3): boundary held, 1000 along (1,1,1)/sqrt(3) at GRID {}:\n", check_grid));
+    say(c, fmt::format("  |d| full {:.6e}, reduced {:.6e}, delta d = {:.4f} %\n", sc->d_full.norm(), sc->d_red.norm(),
+                       sc->delta_d_percent));
+    if (sc_nores) say(c, fmt::format("  without the residual vectors: delta d = {:.4f} %\n", sc_nores->delta_d_percent));
+  }
+  if (!c.output.empty()) say(c, fmt::format("wrote {}\n", c.output));
+  if (!args.dmig.empty()) say(c, fmt::format("wrote {} (DMIG KAAX, MAAX)\n", args.dmig));
+  return 0;
+}
+
+}  // namespace
+
+Command add_reduce_command(CLI::App& app) {
+  auto c = std::make_shared<Common>();
+  auto a = std::make_shared<ReduceArgs>();
+  auto* reduce = app.add_subcommand("reduce", "model reductions");
+  reduce->require_subcommand(1);
+  auto* cb = reduce->add_subcommand("cb", "Craig–Bampton reduction with residual vectors (METHODS.md §2)");
+  c->add_to(cb);
+  cb->add_option("--boundary", a->boundary,
+                 "boundary grids, e.g. 1,21 (all components) or 21/123 or 30:40 (default: the deck's ASET/ASET1)");
+  cb->add_option("-n,--modes", a->n_modes, "fixed-interface modes to keep (default 20)")->check(CLI::NonNegativeNumber);
+  cb->add_option("--fcut", a->f_cut_hz, "keep every fixed-interface mode below this frequency [Hz] instead of -n")
+      ->check(CLI::PositiveNumber);
+  cb->add_option("--resvec", a->resvec, "grids loaded by unit forces and moments: residual vectors (RESVEC)");
+  cb->add_option("--output-grids", a->output_grids, "grids with recovery rows (boundary, resvec and check grids always)");
+  cb->add_option("--spc", a->spc, "SPC set of the component (default: the deck's case control)");
+  cb->add_option("--first-spoint", a->first_spoint, "id of the first modal coordinate (SPOINT), default 900001")
+      ->check(CLI::PositiveNumber);
+  cb->add_option("--check-grid", a->check_grid, "grid loaded in the static check (default: farthest from the boundary)");
+  cb->add_option("--compare-modes", a->compare_modes, "full-model modes compared with the reduced model (default 10)")
+      ->check(CLI::NonNegativeNumber);
+  cb->add_flag("--no-check", a->no_check, "skip the validation against the full model");
+  cb->add_option("-o,--output", c->output, "reduced model (HDF5)");
+  cb->add_option("--dmig", a->dmig, "also write K_r, M_r as Nastran DMIG punch cards");
+  return {reduce, [c, a] { return run_reduce_cb(*c, *a); }};
+}
+
+}  // namespace flexrom::cli

@@ -13,3 +13,7 @@ target_compile_options(flexrom PRIVATE ${flexrom_warnings})
 add_executable(flexrom_verify_nastran apps/verify_nastran.cpp)
 target_link_libraries(flexrom_verify_nastran PRIVATE flexrom::core fmt::fmt)
 target_compile_options(flexrom_verify_nastran PRIVATE ${flexrom_warnings})
+
+add_executable(flexrom_verify_craig_bampton apps/verify_craig_bampton.cpp)
+target_link_libraries(flexrom_verify_craig_bampton PRIVATE flexrom::rom fmt::fmt)
+target_compile_options(flexrom_verify_craig_bampton PRIVATE ${flexrom_warnings})

@@ -268,6 +268,7 @@ ReducedSystem apply_constraints(const Model& model, const StructuralMatrices& gm
       if (it.row() == it.col()) kmax = std::max(kmax, std::abs(it.value()));
   std::vector<DofRef> added;
   for (const auto& [gid, g] : model.grids) {
+    if (options.autospc_exempt.count(gid)) continue;
     for (int first : {1, 4}) {
       std::vector<long> idx;
       std::vector<int> comp;

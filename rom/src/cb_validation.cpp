@@ -12,7 +12,7 @@
 
 namespace flexrom::rom {
 
-StaticCheck check_static(const Component& c, const ReducedModel& r, const std::vector<DofRef>& boundary,
+StaticCheck check_static(const Component& c, const ReducedModel& r, const std::vector<DofRef>& held,
                          const StaticCheckOptions& o) {
   StaticCheck out;
   long row = r.output_row({o.load_grid, 1});
@@ -21,36 +21,48 @@ StaticCheck check_static(const Component& c, const ReducedModel& r, const std::v
   Eigen::Vector3d f3 = o.magnitude * o.direction.normalized();
   std::vector<DofRef> loaded = {{o.load_grid, 1}, {o.load_grid, 2}, {o.load_grid, 3}};
 
-  // Full model: u_i = K_ii⁻¹ f_i, boundary held.
-  Partition p = partition(c.a, boundary);
-  Eigen::MatrixXd F_i = Eigen::MatrixXd::Zero(p.n_interior(), 1);
+  // Full model: the held DOFs play the "boundary" of a partition, the rest is solved.
+  Partition p = partition(c.a, held);
   Eigen::MatrixXd unit = interior_unit_loads(c, p, loaded);
-  if (unit.cols() != 3) throw InputError(fmt::format("static check: GRID {} is a boundary grid; load an interior grid", o.load_grid));
-  F_i = unit * f3;
+  if (unit.cols() != 3) throw InputError(fmt::format("static check: GRID {} is held; load another grid", o.load_grid));
   core::Factorization factor;
   core::FactorizationSummary fs = factor.factorize(p.K_ii, o.factorization);
   if (!fs.ok) {
-    out.message = "K_ii is singular: the boundary does not hold the component";
+    out.message = "the stiffness without the held DOFs is singular: they do not hold the component";
     return out;
   }
-  Eigen::VectorXd u_i = factor.solve(F_i);
+  Eigen::VectorXd u_f = factor.solve(Eigen::MatrixXd(unit * f3));
   Eigen::VectorXd u_a = Eigen::VectorXd::Zero(c.a.aset.size());
-  for (long k = 0; k < p.n_interior(); ++k) u_a[p.interior[size_t(k)]] = u_i[k];
+  for (long k = 0; k < p.n_interior(); ++k) u_a[p.interior[size_t(k)]] = u_f[k];
   Eigen::VectorXd u_g = c.a.T * u_a;
   for (int k = 0; k < 3; ++k) out.d_full[k] = u_g[c.g.gset.index(o.load_grid, k + 1)];
 
-  // Reduced model: f_r = Rᵀ f on the load grid's recovery rows; boundary coordinates held, the
-  // modal block of K_r is diagonal.
-  Eigen::VectorXd f_r = r.recovery.middleRows(row, 3).transpose() * f3;
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(r.size());
+  // Reduced model: f_r = Rᵀ f on the load grid's recovery rows; K_r on the coordinates not held.
+  std::vector<long> free;
+  long n_held = 0;
   for (long k = 0; k < r.size(); ++k) {
-    bool held = r.coordinates[size_t(k)].kind == ReducedModel::Kind::Boundary &&
-                std::find(boundary.begin(), boundary.end(), r.coordinates[size_t(k)].dof) != boundary.end();
-    if (held) continue;
-    if (r.coordinates[size_t(k)].kind == ReducedModel::Kind::Boundary)
-      throw InputError("static check: every boundary DOF of the reduced model must be held");
-    q[k] = f_r[k] / r.K(k, k);
+    const auto& co = r.coordinates[size_t(k)];
+    bool is_held = co.kind == ReducedModel::Kind::Boundary && std::find(held.begin(), held.end(), co.dof) != held.end();
+    n_held += is_held;
+    if (!is_held) free.push_back(k);
   }
+  if (n_held != long(held.size()))
+    throw InputError("static check: every held DOF must be a boundary DOF of the reduced model");
+  Eigen::VectorXd f_r = r.recovery.middleRows(row, 3).transpose() * f3;
+  const long nf = long(free.size());
+  Eigen::MatrixXd Kf(nf, nf);
+  Eigen::VectorXd ff(nf);
+  for (long i = 0; i < nf; ++i) {
+    ff[i] = f_r[free[size_t(i)]];
+    for (long j = 0; j < nf; ++j) Kf(i, j) = r.K(free[size_t(i)], free[size_t(j)]);
+  }
+  Eigen::LLT<Eigen::MatrixXd> llt(Kf);
+  if (llt.info() != Eigen::Success) {
+    out.message = "the reduced stiffness without the held DOFs is not positive definite";
+    return out;
+  }
+  Eigen::VectorXd qf = llt.solve(ff), q = Eigen::VectorXd::Zero(r.size());
+  for (long i = 0; i < nf; ++i) q[free[size_t(i)]] = qf[i];
   out.d_red = r.recovery.middleRows(row, 3) * q;
   double df = out.d_full.norm();
   if (!(df > 0)) {

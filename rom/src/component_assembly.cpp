@@ -89,6 +89,8 @@ AssembledModel assemble_components(core::Model fe, const std::vector<ReducedMode
         if (r.M(i, j) != 0) tm.emplace_back(idx[size_t(i)], idx[size_t(j)], r.M(i, j));
       }
     out.coordinate_index.push_back(std::move(idx));
+    for (const auto& co : r.coordinates)
+      if (co.kind == ReducedModel::Kind::Boundary) out.constraint_options.autospc_exempt.insert(co.dof.grid);
   }
   out.g.K.resize(n, n);
   out.g.M.resize(n, n);

@@ -168,6 +168,20 @@ std::vector<DofRef> grid_dofs(const core::ReducedSystem& a, const core::Structur
   return out;
 }
 
+std::vector<DofRef> loadable_dofs(const core::ReducedSystem& a, const core::StructuralMatrices& g,
+                                  const std::vector<int>& grids) {
+  Eigen::SparseMatrix<double, Eigen::RowMajor, long> T = a.T;
+  std::vector<DofRef> out;
+  for (int gid : grids) {
+    if (g.gset.index(gid, 1) < 0) throw InputError(fmt::format("GRID {} is not in the model", gid));
+    for (int k = 1; k <= 6; ++k)
+      if (T.row(g.gset.index(gid, k)).nonZeros() > 0) out.push_back({gid, k});
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 ReducedModel craig_bampton(const Component& c, const CraigBamptonOptions& o, CraigBamptonSummary& s) {
   auto t_start = std::chrono::steady_clock::now();
   s = {};

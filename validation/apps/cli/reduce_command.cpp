@@ -23,7 +23,7 @@ using nlohmann::json;
 namespace {
 
 struct ReduceArgs {
-  std::string boundary, resvec, output_grids, dmig;
+  std::string boundary, resvec, output_grids, dmig, hold;
   int n_modes = 20;
   std::optional<double> f_cut_hz;
   std::optional<int> spc;
@@ -100,7 +100,7 @@ int run_reduce_cb(const Common& c, const ReduceArgs& args) {
   o.f_cut_hz = args.f_cut_hz;
   o.first_spoint = args.first_spoint;
   std::vector<int> resvec_grids = args.resvec.empty() ? std::vector<int>{} : parse_id_list(args.resvec, "--resvec");
-  if (!resvec_grids.empty()) o.resvec = rom::grid_dofs(a, g, resvec_grids);
+  if (!resvec_grids.empty()) o.resvec = rom::loadable_dofs(a, g, resvec_grids);
   std::set<int> outputs;
   for (const auto& d : o.boundary) outputs.insert(d.grid);
   for (int gid : resvec_grids) outputs.insert(gid);
@@ -127,6 +127,7 @@ int run_reduce_cb(const Common& c, const ReduceArgs& args) {
   // reduced model's (its orthogonalized frequencies).
   json jval = json::object();
   std::vector<std::array<double, 3>> mode_rows;
+  std::vector<char> rigid;
   if (!args.no_check && args.compare_modes > 0) {
     core::ModalOptions mo;
     mo.n_modes = int(std::min<long>(args.compare_modes, r.size()));
@@ -147,9 +148,14 @@ int run_reduce_cb(const Common& c, const ReduceArgs& args) {
       // rigid-body modes: the error is not meaningful; report it against the first elastic mode
       double err = std::abs(ff) > 1e-4 * first_elastic ? (fr - ff) / ff * 100 : (fr - ff) / first_elastic * 100;
       mode_rows.push_back({ff, fr, err});
+      rigid.push_back(std::abs(ff) <= 1e-4 * first_elastic);
     }
     json jm = json::array();
-    for (const auto& row : mode_rows) jm.push_back({{"full_hz", row[0]}, {"reduced_hz", row[1]}, {"error_percent", row[2]}});
+    for (size_t k = 0; k < mode_rows.size(); ++k)
+      jm.push_back({{"full_hz", mode_rows[k][0]},
+                    {"reduced_hz", mode_rows[k][1]},
+                    {"rigid", bool(rigid[k])},
+                    {"error_percent", rigid[k] ? json(nullptr) : json(mode_rows[k][2])}});
     jval["modes"] = jm;
   }
   // Validation 2: [CB] Eq. 3 at the check grid, 1000 along (1,1,1)/√3, with and without the
@@ -159,12 +165,13 @@ int run_reduce_cb(const Common& c, const ReduceArgs& args) {
   if (check_grid) {
     rom::StaticCheckOptions so;
     so.load_grid = check_grid;
-    sc = rom::check_static({m, g, a}, r, o.boundary, so);
+    std::vector<DofRef> held = args.hold.empty() ? o.boundary : parse_boundary(args.hold, a, g);
+    sc = rom::check_static({m, g, a}, r, held, so);
     if (r.count(rom::ReducedModel::Kind::Residual)) {
       rom::ReducedModel plain = r;
       for (long k = 0; k < plain.size(); ++k)
         if (plain.coordinates[size_t(k)].kind == rom::ReducedModel::Kind::Residual) plain.recovery.col(k).setZero();
-      sc_nores = rom::check_static({m, g, a}, plain, o.boundary, so);
+      sc_nores = rom::check_static({m, g, a}, plain, held, so);
     }
     if (!sc->ok) {
       fmt::print(stderr, "error: {}: reduce cb: static check: {}\n", c.model, sc->message);
@@ -217,16 +224,17 @@ int run_reduce_cb(const Common& c, const ReduceArgs& args) {
   if (!mode_rows.empty()) {
     say(c, "  mode     full model [Hz]   reduced [Hz]      error\n");
     for (size_t k = 0; k < mode_rows.size(); ++k)
-      say(c, fmt::format("  {:4d}  {:16.6f}  {:14.6f}  {:9.4f} %\n", k + 1, mode_rows[k][0], mode_rows[k][1],
-                         mode_rows[k][2]));
+      say(c, fmt::format("  {:4d}  {:16.6f}  {:14.6f}  {}\n", k + 1, mode_rows[k][0], mode_rows[k][1],
+                         rigid[k] ? std::string("   (rigid)") : fmt::format("{:9.4f} %", mode_rows[k][2])));
   }
   for (long k = long(mode_rows.size()); k < r.orthogonal_hz.size(); ++k)
     say(c, fmt::format("  {:4d}  {:>16}  {:14.6f}\n", k + 1, "", r.orthogonal_hz[k]));
   if (sc) {
-    say(c, fmt::format("static check ([CB] Eq. 3): boundary held, 1000 along (1,1,1)/sqrt(3) at GRID {}:\n", check_grid));
-    say(c, fmt::format("  |d| full {:.6e}, reduced {:.6e}, delta d = {:.4f} %\n", sc->d_full.norm(), sc->d_red.norm(),
+    say(c, fmt::format("static check ([CB] Eq. 3): {} held, 1000 along (1,1,1)/sqrt(3) at GRID {}:\n",
+                       args.hold.empty() ? std::string("boundary") : "grids " + args.hold, check_grid));
+    say(c, fmt::format("  |d| full {:.6e}, reduced {:.6e}, delta d = {:.3g} %\n", sc->d_full.norm(), sc->d_red.norm(),
                        sc->delta_d_percent));
-    if (sc_nores) say(c, fmt::format("  without the residual vectors: delta d = {:.4f} %\n", sc_nores->delta_d_percent));
+    if (sc_nores) say(c, fmt::format("  without the residual vectors: delta d = {:.3g} %\n", sc_nores->delta_d_percent));
   }
   if (!c.output.empty()) say(c, fmt::format("wrote {}\n", c.output));
   if (!args.dmig.empty()) say(c, fmt::format("wrote {} (DMIG KAAX, MAAX)\n", args.dmig));
@@ -252,6 +260,7 @@ Command add_reduce_command(CLI::App& app) {
   cb->add_option("--spc", a->spc, "SPC set of the component (default: the deck's case control)");
   cb->add_option("--first-spoint", a->first_spoint, "id of the first modal coordinate (SPOINT), default 900001")
       ->check(CLI::PositiveNumber);
+  cb->add_option("--hold", a->hold, "boundary grids held in the static check, e.g. 1 (default: the whole boundary)");
   cb->add_option("--check-grid", a->check_grid, "grid loaded in the static check (default: farthest from the boundary)");
   cb->add_option("--compare-modes", a->compare_modes, "full-model modes compared with the reduced model (default 10)")
       ->check(CLI::NonNegativeNumber);

@@ -6,6 +6,7 @@
 // hold their constraint equations resolved to independent DOFs; AUTOSPC removes singular DOFs.
 #include <Eigen/Sparse>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,9 @@ struct ConstraintOptions {
   std::optional<int> spc_set;  // case control SPC =
   bool autospc = true;         // PARAM,AUTOSPC (default YES, as Nastran SOL 101/103)
   double autospc_eps = 1e-8;   // singular when λ_min(3x3 block) < eps · λ_max
+  // Grids AUTOSPC leaves alone: boundary grids of reduced components, whose stiffness lives in
+  // the components' modal coordinates (a statically determinate boundary has none of its own).
+  std::set<int> autospc_exempt;
   std::string validate() const;
 };
 

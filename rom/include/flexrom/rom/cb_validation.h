@@ -1,6 +1,7 @@
 #pragma once
 // Static validation of a Craig–Bampton model against its full model ([CB] §4.1, Eq. 3;
-// METHODS.md §2): the component held at its boundary DOFs, a force at one grid, and the
+// METHODS.md §2): the component held at some of its boundary DOFs (its attachment points; the
+// other boundary DOFs stay free), a force at one grid, and the
 // deflection magnitude there, full versus reduced:
 //   Δd% = (|d_full| − |d_red|) / |d_full| × 100.
 // And the force comparison of Eq. 4 for constraint forces F at attachments:
@@ -26,9 +27,10 @@ struct StaticCheck {
   double delta_d_percent = 0;
 };
 
-// Full: K_ii u_i = f_i with the boundary held (one factorization of K_ii); reduced: the reduced
-// model with its boundary coordinates held, u = R q.
-StaticCheck check_static(const Component& c, const ReducedModel& r, const std::vector<DofRef>& boundary,
+// Full: K_ff u_f = f_f on the a-set without the held DOFs (one sparse factorization); reduced:
+// K_r on the coordinates that are not held (dense), u = R q. Every held DOF must be a boundary
+// DOF of the reduced model.
+StaticCheck check_static(const Component& c, const ReducedModel& r, const std::vector<DofRef>& held,
                          const StaticCheckOptions& options);
 
 struct ForceComparison {

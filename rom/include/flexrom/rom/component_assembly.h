@@ -20,7 +20,10 @@ namespace flexrom::rom {
 struct AssembledModel {
   core::Model model;              // the FE part, with every component's boundary grids
   core::StructuralMatrices g;     // FE g-set + components' SPOINTs; K, M include the components
-  std::vector<std::vector<long>> coordinate_index;  // per component: g-set index of each reduced coordinate
+  std::vector<std::vector<long>> coordinate_index;
+  // Constraint options for core::apply_constraints on the assembly: AUTOSPC exempts the
+  // components' boundary grids (component_assembly.cpp); set spc_set as for any model.
+  core::ConstraintOptions constraint_options;  // per component: g-set index of each reduced coordinate
   // Physical displacements (g-set columns of u) at a component's output DOFs: R q with q
   // gathered from the assembled solution.
   Eigen::MatrixXd recover(size_t component, const ReducedModel& r, const Eigen::MatrixXd& u_g) const;

@@ -64,4 +64,9 @@ std::vector<DofRef> deck_boundary(const core::Model& model);
 std::vector<DofRef> grid_dofs(const core::ReducedSystem& a, const core::StructuralMatrices& g,
                               const std::vector<int>& grids);
 
+// Every g-set component of the given grids that a load can act on (its row of T is not zero:
+// independent, or dependent on an RBE2/RBE3), for residual vectors and check loads.
+std::vector<DofRef> loadable_dofs(const core::ReducedSystem& a, const core::StructuralMatrices& g,
+                                  const std::vector<int>& grids);
+
 }  // namespace flexrom::rom

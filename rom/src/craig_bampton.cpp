@@ -28,17 +28,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 double hz(double lambda) { return std::copysign(std::sqrt(std::abs(lambda)), lambda) / (2 * std::numbers::pi); }
 
-// Median of diag(K_ii) / diag(M_ii): the scale of the interior's eigenvalues.
-double typical_eigenvalue(const Partition& p) {
-  std::vector<double> ratio;
-  Vec kd = p.K_ii.diagonal(), md = p.M_ii.diagonal();
-  for (long i = 0; i < kd.size(); ++i)
-    if (md[i] > 0 && kd[i] > 0) ratio.push_back(kd[i] / md[i]);
-  if (ratio.empty()) return 1.0;
-  std::nth_element(ratio.begin(), ratio.begin() + long(ratio.size() / 2), ratio.end());
-  return ratio[ratio.size() / 2];
-}
-
 // Fixed-interface modes K_ii φ = λ M_ii φ, the lowest `nev`, from the factor of K_ii (σ = 0:
 // K_ii is positive definite once the boundary is held). Small interiors go dense.
 struct InteriorModes {
@@ -240,17 +229,23 @@ ReducedModel craig_bampton(const Component& c, const CraigBamptonOptions& o, Cra
   }
   // A boundary that does not hold the rigid-body motion leaves K_ii singular in exact arithmetic;
   // in floating point the factorization often succeeds with a round-off pivot, and the lowest
-  // fixed-interface eigenvalue is then round-off too. Below 1e-8 of the interior's typical
-  // K/M ratio it is a mechanism; the DOF that moves most in it is named.
-  if (modes.lambda.size() && modes.lambda[0] < 1e-8 * typical_eigenvalue(p)) {
-    long k;
-    modes.phi.col(0).cwiseAbs().maxCoeff(&k);
-    s.failed_dof = p.interior[size_t(k)];
-    s.message = fmt::format("K_ii (boundary held fixed) is singular: the boundary DOFs do not hold the component's "
-                            "rigid-body motion, or the interior has a mechanism (lowest fixed-interface eigenvalue "
-                            "{:.3g}; the mode moves {} most)",
-                            modes.lambda[0], c.a.aset.describe(s.failed_dof));
-    return {};
+  // fixed-interface mode then has round-off strain energy: its Rayleigh quotient against the
+  // diagonal stiffness of the DOFs it moves, λ / Σ K_jj φ_j², is near machine precision (a
+  // genuine low mode of a fine mesh stays above 1e-9). Below 1e-11 it is a mechanism, and the DOF
+  // that moves most is named.
+  if (modes.lambda.size()) {
+    Vec phi0 = modes.phi.col(0);
+    double diag_energy = (p.K_ii.diagonal().array() * phi0.array().square()).sum();
+    if (!(modes.lambda[0] > 1e-11 * diag_energy)) {
+      long k;
+      phi0.cwiseAbs().maxCoeff(&k);
+      s.failed_dof = p.interior[size_t(k)];
+      s.message = fmt::format("K_ii (boundary held fixed) is singular: the boundary DOFs do not hold the component's "
+                              "rigid-body motion, or the interior has a mechanism (lowest fixed-interface eigenvalue "
+                              "{:.3g}, strain energy ratio {:.2g}; the mode moves {} most)",
+                              modes.lambda[0], modes.lambda[0] / diag_energy, c.a.aset.describe(s.failed_dof));
+      return {};
+    }
   }
   if (o.n_modes == 0 && !o.f_cut_hz) {
     modes.lambda.resize(0);

@@ -273,6 +273,7 @@ TEST(CraigBampton, BoundaryThatDoesNotHoldTheComponentIsReportedWithTheDof) {
   EXPECT_FALSE(s.ok);
   EXPECT_NE(s.message.find("singular"), std::string::npos) << s.message;
   EXPECT_NE(s.message.find("GRID"), std::string::npos) << s.message;
+  std::cout << "  " << s.message << "\n";
   EXPECT_EQ(r.size(), 0);
 }
 

@@ -3,3 +3,9 @@
 add_executable(flexrom_bench_modes bench_modes.cpp)
 target_link_libraries(flexrom_bench_modes PRIVATE flexrom::core fmt::fmt)
 target_compile_options(flexrom_bench_modes PRIVATE ${flexrom_warnings})
+
+# flexrom_bench_cb: times the Craig–Bampton reduction (tools/bench/run_cb_bench.sh) and exports the
+# same a-set matrices for tools/bench/peer_cb.py.
+add_executable(flexrom_bench_cb bench_cb.cpp)
+target_link_libraries(flexrom_bench_cb PRIVATE flexrom::rom fmt::fmt)
+target_compile_options(flexrom_bench_cb PRIVATE ${flexrom_warnings})

@@ -28,6 +28,16 @@ long ReducedModel::output_row(const DofRef& d) const {
   return it == output_dofs.end() ? -1 : long(it - output_dofs.begin());
 }
 
+Eigen::MatrixXd ReducedModel::interface_forces(const Eigen::MatrixXd& q, const Eigen::MatrixXd& qdd) const {
+  Eigen::MatrixXd all = K * q;
+  if (qdd.size()) all += M * qdd;
+  Eigen::MatrixXd out(count(Kind::Boundary), q.cols());
+  long row = 0;
+  for (long k = 0; k < size(); ++k)
+    if (coordinates[size_t(k)].kind == Kind::Boundary) out.row(row++) = all.row(k);
+  return out;
+}
+
 core::StructuralMatrices ReducedModel::as_structural() const {
   core::StructuralMatrices s;
   s.gset = dof_map();

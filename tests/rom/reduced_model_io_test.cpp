@@ -153,6 +153,21 @@ TEST(ComponentAssembly, SplitBeamStaticResponseToBoundaryLoadsIsExact) {
       double a = U(am.g.gset.index(grid, k), 0), b = Uw(whole.g.gset.index(grid, k), 0);
       EXPECT_NEAR(a, b, 1e-9 * Uw.cwiseAbs().maxCoeff()) << "GRID " << grid << " component " << k;
     }
+  // Interface forces: at the joint (grid 11) the two halves' forces balance the moment applied
+  // there; at the tip (grid 21, the right half only) they equal the applied force.
+  std::vector<Eigen::VectorXd> Fb;
+  for (size_t c = 0; c < 2; ++c) {
+    const rom::ReducedModel& r = c == 0 ? rl : rr;
+    Eigen::VectorXd q(r.size());
+    for (long k = 0; k < r.size(); ++k) q[k] = U(am.coordinate_index[c][size_t(k)], 0);
+    Fb.push_back(r.interface_forces(q));
+  }
+  Eigen::VectorXd joint = Fb[0].head(6) + Fb[1].head(6), tip = Fb[1].tail(6);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(joint[k], 0.0, 1e-8 * load.norm());
+    EXPECT_NEAR(joint[k + 3], 0.5 * load[k], 1e-8 * load.norm());
+    EXPECT_NEAR(tip[k], load[k], 1e-8 * load.norm());
+  }
 }
 
 TEST(ComponentAssembly, MismatchedSharedGridAndReusedSpointsAreInputErrors) {

@@ -59,6 +59,11 @@ struct ReducedModel {
   core::DofMap dof_map() const;
   // Row of an output DOF in `recovery`, -1 when it is not an output.
   long output_row(const DofRef& d) const;
+  // Interface forces at the boundary coordinates (rows in coordinate order of the boundary
+  // ones): F_b = (K_r q + M_r q̈)_b, what the component's boundary DOFs take from the rest of the
+  // structure (plus any external load applied to the component, which the caller subtracts).
+  // q, q̈: reduced coordinates as columns; q̈ may be empty (statics).
+  Eigen::MatrixXd interface_forces(const Eigen::MatrixXd& q, const Eigen::MatrixXd& qdd = {}) const;
   // Sparse copies of K_r and M_r (full symmetric storage), for the core solvers.
   core::StructuralMatrices as_structural() const;
 };

@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -86,6 +87,57 @@ void H5Writer::attribute(const std::string& object, const std::string& name, dou
   H5Sclose(sp);
 }
 
+void H5Writer::attribute(const std::string& object, const std::string& name, long value) {
+  hid_t sp = H5Screate(H5S_SCALAR);
+  hid_t at = H5Acreate_by_name(file_, object.c_str(), name.c_str(), H5T_STD_I64LE, sp, H5P_DEFAULT, H5P_DEFAULT,
+                               H5P_DEFAULT);
+  check(at, "attribute " + name);
+  check(H5Awrite(at, H5T_NATIVE_LONG, &value), "write attribute " + name);
+  H5Aclose(at);
+  H5Sclose(sp);
+}
+
+void H5Writer::create_chunked(const std::string& name, const std::vector<long>& dims, long chunk_first) {
+  if (dims.empty() || dims.size() > 3) throw std::invalid_argument("H5Writer::create_chunked: rank 1 to 3");
+  int rank = int(dims.size());
+  hsize_t d[3] = {0, 0, 0}, c[3] = {1, 1, 1};
+  for (int i = 0; i < rank; ++i) {
+    d[i] = hsize_t(dims[size_t(i)]);
+    c[i] = std::max<hsize_t>(1, d[i]);
+  }
+  c[0] = hsize_t(std::clamp<long>(chunk_first, 1, std::max<long>(1, dims[0])));
+  hid_t sp = H5Screate_simple(rank, d, nullptr);
+  hid_t pl = H5Pcreate(H5P_DATASET_CREATE);
+  check(H5Pset_chunk(pl, rank, c), "chunk " + name);
+  hid_t ds = H5Dcreate2(file_, name.c_str(), H5T_IEEE_F64LE, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
+  H5Pclose(pl);
+  H5Sclose(sp);
+  check(ds, "create " + name);
+  H5Dclose(ds);
+}
+
+void H5Writer::write_block(const std::string& name, long first, long count, const double* data) {
+  hid_t ds = H5Dopen2(file_, name.c_str(), H5P_DEFAULT);
+  check(ds, "open " + name);
+  hid_t fs = H5Dget_space(ds);
+  int rank = H5Sget_simple_extent_ndims(fs);
+  hsize_t d[3] = {1, 1, 1};
+  H5Sget_simple_extent_dims(fs, d, nullptr);
+  if (first < 0 || count < 0 || hsize_t(first + count) > d[0]) {
+    H5Sclose(fs);
+    H5Dclose(ds);
+    throw std::out_of_range("H5Writer::write_block: rows outside " + name);
+  }
+  hsize_t start[3] = {hsize_t(first), 0, 0}, n[3] = {hsize_t(count), d[1], d[2]};
+  check(H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, nullptr, n, nullptr), "select " + name);
+  hid_t ms = H5Screate_simple(rank, n, nullptr);
+  herr_t rc = count > 0 ? H5Dwrite(ds, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, data) : 0;
+  H5Sclose(ms);
+  H5Sclose(fs);
+  H5Dclose(ds);
+  check(rc, "write " + name);
+}
+
 void H5Writer::commit() {
   check(H5Fclose(file_), "close");
   file_ = -1;
@@ -145,6 +197,79 @@ std::string H5Reader::string_attribute(const std::string& object, const std::str
   H5Aclose(at);
   while (!s.empty() && s.back() == '\0') s.pop_back();
   return s;
+}
+
+double H5Reader::double_attribute(const std::string& object, const std::string& name) const {
+  hid_t at = H5Aopen_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+  if (at < 0) throw InputError(path_ + ": attribute " + object + "/" + name + " not found");
+  double v = 0;
+  herr_t rc = H5Aread(at, H5T_NATIVE_DOUBLE, &v);
+  H5Aclose(at);
+  if (rc < 0) throw InputError(path_ + ": attribute " + object + "/" + name + " is not a number");
+  return v;
+}
+
+bool H5Reader::has_attribute(const std::string& object, const std::string& name) const {
+  if (object != "/" && !exists(object)) return false;
+  return H5Aexists_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
+}
+
+std::vector<long> H5Reader::dims(const std::string& name) const {
+  hid_t ds = H5Dopen2(file_, name.c_str(), H5P_DEFAULT);
+  if (ds < 0) throw InputError(path_ + ": dataset " + name + " not found");
+  hid_t sp = H5Dget_space(ds);
+  int rank = H5Sget_simple_extent_ndims(sp);
+  std::vector<hsize_t> d(size_t(std::max(rank, 0)));
+  if (rank > 0) H5Sget_simple_extent_dims(sp, d.data(), nullptr);
+  H5Sclose(sp);
+  H5Dclose(ds);
+  return std::vector<long>(d.begin(), d.end());
+}
+
+std::vector<std::string> H5Reader::children(const std::string& group) const {
+  std::vector<std::string> names;
+  hid_t g = H5Gopen2(file_, group.c_str(), H5P_DEFAULT);
+  if (g < 0) throw InputError(path_ + ": group " + group + " not found");
+  H5G_info_t info;
+  check(H5Gget_info(g, &info), "info " + group);
+  for (hsize_t i = 0; i < info.nlinks; ++i) {
+    ssize_t n = H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    if (n < 0) continue;
+    std::string s(size_t(n) + 1, '\0');
+    H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, s.data(), size_t(n) + 1, H5P_DEFAULT);
+    s.resize(size_t(n));
+    names.push_back(s);
+  }
+  H5Gclose(g);
+  return names;
+}
+
+void H5Reader::read_block(const std::string& name, long first, long count, double* data) const {
+  hid_t ds = H5Dopen2(file_, name.c_str(), H5P_DEFAULT);
+  if (ds < 0) throw InputError(path_ + ": dataset " + name + " not found");
+  hid_t fs = H5Dget_space(ds);
+  int rank = H5Sget_simple_extent_ndims(fs);
+  hsize_t d[3] = {1, 1, 1};
+  if (rank < 1 || rank > 3) {
+    H5Sclose(fs);
+    H5Dclose(ds);
+    throw InputError(path_ + ": dataset " + name + " must have 1 to 3 dimensions");
+  }
+  H5Sget_simple_extent_dims(fs, d, nullptr);
+  if (first < 0 || count < 0 || hsize_t(first + count) > d[0]) {
+    H5Sclose(fs);
+    H5Dclose(ds);
+    throw InputError(path_ + ": dataset " + name + ": rows " + std::to_string(first) + ".." +
+                     std::to_string(first + count) + " outside its " + std::to_string(d[0]) + " rows");
+  }
+  hsize_t start[3] = {hsize_t(first), 0, 0}, n[3] = {hsize_t(count), d[1], d[2]};
+  check(H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, nullptr, n, nullptr), "select " + name);
+  hid_t ms = H5Screate_simple(rank, n, nullptr);
+  herr_t rc = count > 0 ? H5Dread(ds, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, data) : 0;
+  H5Sclose(ms);
+  H5Sclose(fs);
+  H5Dclose(ds);
+  if (rc < 0) throw InputError(path_ + ": cannot read " + name + " as numbers");
 }
 
 }  // namespace flexrom::core

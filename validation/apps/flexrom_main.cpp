@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
       cli::add_mass_command(app),
       cli::add_static_command(app),
       cli::add_run_command(app),
+      cli::add_transfer_command(app),
   };
   try {
     app.parse(argc, argv);

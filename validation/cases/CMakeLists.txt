@@ -1,3 +1,4 @@
 # Verification cases: each folder compares flexrom with a reference nobody here wrote.
 add_subdirectory(nastran_beams)
 add_subdirectory(cli)
+add_subdirectory(load_transfer)

@@ -47,6 +47,7 @@ Command add_modes_command(CLI::App& app);
 Command add_mass_command(CLI::App& app);
 Command add_static_command(CLI::App& app);
 Command add_run_command(CLI::App& app);
+Command add_transfer_command(CLI::App& app);
 
 // The SOL 103 / SOL 101 runs that `run` dispatches to.
 struct ModesArgs {

@@ -21,6 +21,15 @@ class H5Writer {
   void write(const std::string& name, const std::vector<long>& v);
   void attribute(const std::string& object, const std::string& name, const std::string& value);
   void attribute(const std::string& object, const std::string& name, double value);
+  void attribute(const std::string& object, const std::string& name, long value);
+
+  // Chunked double datasets written in blocks along the first dimension (time steps), so that a
+  // long history never has to be in memory at once. `dims` has 1 to 3 entries; `chunk_first` is
+  // the chunk extent along the first dimension (the other dimensions are chunked whole).
+  void create_chunked(const std::string& name, const std::vector<long>& dims, long chunk_first);
+  // Writes rows [first, first + count) of the first dimension from `data`, laid out row-major
+  // (C order) with the remaining dimensions as created: count * dims[1] * dims[2] doubles.
+  void write_block(const std::string& name, long first, long count, const double* data);
   void commit();
 
  private:
@@ -39,6 +48,16 @@ class H5Reader {
   Eigen::MatrixXd matrix(const std::string& name) const;  // 1-D datasets come back as a column
   std::vector<long> integers(const std::string& name) const;
   std::string string_attribute(const std::string& object, const std::string& name) const;
+  double double_attribute(const std::string& object, const std::string& name) const;
+  bool has_attribute(const std::string& object, const std::string& name) const;
+  // Extent of a dataset, one entry per dimension (InputError if it does not exist).
+  std::vector<long> dims(const std::string& name) const;
+  // Names of the links in a group, in HDF5's name order.
+  std::vector<std::string> children(const std::string& group) const;
+  // Reads rows [first, first + count) of the first dimension of a double dataset (a hyperslab;
+  // the rest of the file is not touched) into `data`, row-major: count * dims[1] * dims[2].
+  void read_block(const std::string& name, long first, long count, double* data) const;
+  const std::string& path() const { return path_; }
 
  private:
   std::string path_;

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
       cli::add_static_command(app),
       cli::add_run_command(app),
       cli::add_reduce_command(app),
+      cli::add_transfer_command(app),
   };
   try {
     app.parse(argc, argv);

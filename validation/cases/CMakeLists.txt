@@ -2,3 +2,4 @@
 add_subdirectory(nastran_beams)
 add_subdirectory(cli)
 add_subdirectory(craig_bampton)
+add_subdirectory(load_transfer)

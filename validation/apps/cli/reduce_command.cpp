@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli/case_file.h"
 #include "cli/command.h"
 #include "flexrom/core/analysis.h"
 #include "flexrom/core/errors.h"
@@ -241,6 +242,43 @@ int run_reduce_cb(const Common& c, const ReduceArgs& args) {
   return 0;
 }
 
+// A case file instead of the deck: `flexrom reduce cb CASE.toml`, every option as a key of its
+// [reduce] table (options given on the command line win).
+//   [reduce]
+//   model = "track_beam.bdf"       # relative to the case file
+//   boundary = [1, 100, 101, 102]  # or "1,21/123"; default: the deck's ASET/ASET1
+//   modes = 10                     # or fcut = 500.0
+//   resvec = [31]
+//   output = "track_beam_cb.h5"    # and dmig = "track_beam.pch"
+void apply_case_file(const CLI::App& cb, Common& c, ReduceArgs& a) {
+  const CaseFile cf(c.model, {{"reduce",
+                               {"model", "boundary", "modes", "fcut", "resvec", "output_grids", "spc", "first_spoint",
+                                "hold", "check_grid", "compare_modes", "check", "output", "dmig"}}});
+  if (!cf.has("reduce")) throw InputError(c.model + ": no [reduce] table");
+  auto given = [&](const char* opt) { return cb.count(opt) > 0; };
+  const char* t = "reduce";
+  if (!given("--boundary")) a.boundary = cf.id_list(t, "boundary");
+  if (!given("--modes")) a.n_modes = int(cf.integer(t, "modes", a.n_modes));
+  if (!given("--fcut") && cf.has(t, "fcut")) a.f_cut_hz = cf.number(t, "fcut", 0);
+  if (!given("--resvec")) a.resvec = cf.id_list(t, "resvec");
+  if (!given("--output-grids")) a.output_grids = cf.id_list(t, "output_grids");
+  if (!given("--spc") && cf.has(t, "spc")) a.spc = int(cf.integer(t, "spc", 0));
+  if (!given("--first-spoint")) a.first_spoint = int(cf.integer(t, "first_spoint", a.first_spoint));
+  if (!given("--hold")) a.hold = cf.id_list(t, "hold");
+  if (!given("--check-grid")) a.check_grid = int(cf.integer(t, "check_grid", a.check_grid));
+  if (!given("--compare-modes")) a.compare_modes = int(cf.integer(t, "compare_modes", a.compare_modes));
+  if (!given("--no-check")) a.no_check = !cf.boolean(t, "check", true);
+  if (!given("--output") && cf.has(t, "output")) c.output = cf.file(t, "output");
+  if (!given("--dmig") && cf.has(t, "dmig")) a.dmig = cf.file(t, "dmig");
+  if (a.n_modes < 0 || a.first_spoint < 1 || a.compare_modes < 0)
+    throw InputError(cf.where(t, "modes") + ": modes, first_spoint and compare_modes must not be negative");
+  c.model = cf.file(t, "model");
+}
+
+bool is_case_file(const std::string& path) {
+  return path.size() > 5 && path.compare(path.size() - 5, 5, ".toml") == 0;
+}
+
 }  // namespace
 
 Command add_reduce_command(CLI::App& app) {
@@ -249,7 +287,7 @@ Command add_reduce_command(CLI::App& app) {
   auto* reduce = app.add_subcommand("reduce", "model reductions");
   reduce->require_subcommand(1);
   auto* cb = reduce->add_subcommand("cb", "Craig–Bampton reduction with residual vectors (METHODS.md §2)");
-  c->add_to(cb);
+  c->add_to(cb, "Nastran bulk data file, or a case file (.toml) with a [reduce] table");
   cb->add_option("--boundary", a->boundary,
                  "boundary grids, e.g. 1,21 (all components) or 21/123 or 30:40 (default: the deck's ASET/ASET1)");
   cb->add_option("-n,--modes", a->n_modes, "fixed-interface modes to keep (default 20)")->check(CLI::NonNegativeNumber);
@@ -267,7 +305,10 @@ Command add_reduce_command(CLI::App& app) {
   cb->add_flag("--no-check", a->no_check, "skip the validation against the full model");
   cb->add_option("-o,--output", c->output, "reduced model (HDF5)");
   cb->add_option("--dmig", a->dmig, "also write K_r, M_r as Nastran DMIG punch cards");
-  return {reduce, [c, a] { return run_reduce_cb(*c, *a); }};
+  return {reduce, [c, a, cb] {
+            if (is_case_file(c->model)) apply_case_file(*cb, *c, *a);
+            return run_reduce_cb(*c, *a);
+          }};
 }
 
 }  // namespace flexrom::cli

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "cli/case_file.h"
 #include "cli/command.h"
 #include "flexrom/core/bdf_reader.h"
 #include "flexrom/core/errors.h"
@@ -33,102 +34,42 @@ struct TransferArgs {
   Common c;
 };
 
-// ---- case file ------------------------------------------------------------------------------------
-// Every table and key is checked against the known ones, so that a typo is an error with its line.
-class Case {
- public:
-  explicit Case(const std::string& path) : path_(path), dir_(fs::path(path).parent_path()) {
-    try {
-      root_ = toml::parse_file(path);
-    } catch (const toml::parse_error& e) {
-      throw InputError(fmt::format("{}:{}: {}", path, e.source().begin.line, e.description()));
-    }
-    const std::map<std::string, std::set<std::string>> known = {
-        {"structure", {"nodes", "deck", "grids"}},
-        {"surface", {"format", "file", "files", "time_step", "start_time", "fluent_area_sign"}},
-        {"transfer",
-         {"method", "EJ", "k", "components", "kernel", "rbf_radius", "collinear_tolerance"}},
-        {"output", {"file", "reference_point", "block_steps"}},
-        {"synthetic",
-         {"speed",
-          "density",
-          "cl",
-          "cd",
-          "cl_amplitude",
-          "cd_amplitude",
-          "peak_hz",
-          "bandwidth_hz",
-          "local_fluctuation",
-          "time_step",
-          "steps",
-          "seed",
-          "chord_panels",
-          "span_panels",
-          "root_chord",
-          "tip_chord",
-          "span",
-          "sweep_deg",
-          "deflection_deg",
-          "thickness",
-          "camber",
-          "camber_position",
-          "spars",
-          "ribs"}}};
-    for (auto&& [k, v] : root_) {
-      std::string key(k.str());
-      if (key == "title") continue;
-      auto it = known.find(key);
-      if (it == known.end() || !v.is_table())
-        throw InputError(fmt::format(
-            "{}:{}: unknown table [{}] (known: structure, surface, transfer, output, synthetic)",
-            path_, v.source().begin.line, key));
-      for (auto&& [k2, v2] : *v.as_table())
-        if (!it->second.count(std::string(k2.str())))
-          throw InputError(fmt::format("{}:{}: [{}]: unknown key '{}'", path_,
-                                       v2.source().begin.line, key, k2.str()));
-    }
-  }
-  bool has(const std::string& table) const { return root_[table].is_table(); }
-  bool has(const std::string& table, const std::string& key) const {
-    return bool(root_[table][key].node());
-  }
-  std::string where(const std::string& table, const std::string& key) const {
-    auto n = root_[table][key].node();
-    return fmt::format("{}:{}: [{}] {}", path_, n ? n->source().begin.line : 0, table, key);
-  }
-  double number(const std::string& table, const std::string& key, double fallback) const {
-    auto n = root_[table][key];
-    if (!n.node()) return fallback;
-    if (auto v = n.value<double>()) return *v;
-    throw InputError(where(table, key) + ": must be a number");
-  }
-  long integer(const std::string& table, const std::string& key, long fallback) const {
-    auto n = root_[table][key];
-    if (!n.node()) return fallback;
-    if (auto v = n.value<int64_t>(); v && n.is_integer()) return long(*v);
-    throw InputError(where(table, key) + ": must be an integer");
-  }
-  std::string string(const std::string& table, const std::string& key,
-                     const std::string& fallback = "") const {
-    auto n = root_[table][key];
-    if (!n.node()) return fallback;
-    if (auto v = n.value<std::string>()) return *v;
-    throw InputError(where(table, key) + ": must be a string");
-  }
-  // A path relative to the case file's folder.
-  std::string file(const std::string& table, const std::string& key) const {
-    std::string s = string(table, key);
-    if (s.empty()) throw InputError(fmt::format("{}: [{}] {} is required", path_, table, key));
-    fs::path p(s);
-    return (p.is_absolute() ? p : dir_ / p).string();
-  }
-  const toml::table& root() const { return root_; }
-  const std::string& path() const { return path_; }
+// ---- case file (cli/case_file.h): the tables and keys a transfer case may have -------------------
+const CaseFile::Schema kTransferSchema = {
+    {"structure", {"nodes", "deck", "grids"}},
+    {"surface", {"format", "file", "files", "time_step", "start_time", "fluent_area_sign"}},
+    {"transfer",
+     {"method", "EJ", "k", "components", "kernel", "rbf_radius", "collinear_tolerance"}},
+    {"output", {"file", "reference_point", "block_steps"}},
+    {"synthetic",
+     {"speed",
+      "density",
+      "cl",
+      "cd",
+      "cl_amplitude",
+      "cd_amplitude",
+      "peak_hz",
+      "bandwidth_hz",
+      "local_fluctuation",
+      "time_step",
+      "steps",
+      "seed",
+      "chord_panels",
+      "span_panels",
+      "root_chord",
+      "tip_chord",
+      "span",
+      "sweep_deg",
+      "deflection_deg",
+      "thickness",
+      "camber",
+      "camber_position",
+      "spars",
+      "ribs"}}};
 
- private:
-  std::string path_;
-  fs::path dir_;
-  toml::table root_;
+class Case : public CaseFile {
+ public:
+  explicit Case(const std::string& path) : CaseFile(path, kTransferSchema) {}
 };
 
 // Structural nodes: a CSV (id,x,y,z) or the GRIDs of a Nastran deck (positions in the basic

@@ -47,4 +47,13 @@ check "boundary that does not hold the body: no output" "absent" "$([[ -e $tmp/m
 printf 'not hdf5\n' >"$tmp/x.h5"
 "$flexrom" modes "$tmp/x.h5" >/dev/null 2>&1; rc=$?
 check "modes on a non-model file: exit status" 2 "$rc"
+# 6. a case file gives the same reduction; a misspelt key is an error with its line
+"$flexrom" reduce cb "$data/track_beam_cb.toml" -o "$tmp/case.h5" --json >"$tmp/c.json" 2>"$tmp/e"; rc=$?
+check "case file: exit status" 0 "$rc"
+check "case file: same static check as the options" "True" \
+  "$(py "import json; a=json.load(open('$tmp/c.json'))['validation']['static']; b=json.load(open('$tmp/r.json'))['validation']['static']; print(a == b)")"
+{ cat "$data/track_beam_cb.toml"; echo "mode = 12"; } >"$tmp/typo.toml"
+"$flexrom" reduce cb "$tmp/typo.toml" >/dev/null 2>"$tmp/e"; rc=$?
+check "case file typo: exit status" 2 "$rc"
+check "case file typo: message" "error: $tmp/typo.toml:9: [reduce]: unknown key 'mode'" "$(cat "$tmp/e")"
 exit $fail

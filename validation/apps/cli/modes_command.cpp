@@ -1,14 +1,17 @@
 // flexrom modes MODEL|REDUCED.h5 [-n N] [-o OUT.h5] [--json] [--method block|lanczos|dense]
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "cli/case_file.h"
 #include "cli/command.h"
 #include "flexrom/core/analysis.h"
 #include "flexrom/core/hdf5_io.h"
 #include "flexrom/core/mass_properties.h"
 #include "flexrom/core/modal_solver.h"
+#include "flexrom/rom/component_assembly.h"
 #include "flexrom/rom/reduced_model.h"
 
 namespace flexrom::cli {
@@ -129,10 +132,63 @@ int run_modes_reduced(const Common& c, const ModesArgs& args) {
   return report_modes(c, r);
 }
 
+// An assembly case file: reduced components (HDF5 from flexrom reduce) and an optional plain FE
+// part joined through shared boundary grids (rom::assemble_components), solved like a model.
+//   [assembly]
+//   components = ["left.h5", "right.h5"]   # relative to the case file
+//   fe = "attachments.bdf"                 # optional: springs, grids, SPCs
+//   spc = 1                                # optional: SPC set of the FE part
+int run_modes_assembly(const Common& c, const ModesArgs& args) {
+  const CaseFile cf(c.model, {{"assembly", {"components", "fe", "spc"}}});
+  if (!cf.has("assembly")) throw InputError(c.model + ": no [assembly] table");
+  std::vector<rom::ReducedModel> parts;
+  std::vector<std::string> names;
+  const toml::array* list = cf.root()["assembly"]["components"].as_array();
+  if (!list || list->empty()) throw InputError(cf.where("assembly", "components") + ": give at least one reduced model");
+  for (const auto& e : *list) {
+    if (!e.is_string()) throw InputError(cf.where("assembly", "components") + ": must be file names");
+    std::filesystem::path p(*e.value<std::string>());
+    if (p.is_relative()) p = std::filesystem::path(c.model).parent_path() / p;
+    parts.push_back(rom::read_reduced_model(p.string()));
+    names.push_back(p.string());
+  }
+  core::Model fe;
+  if (cf.has("assembly", "fe")) {
+    Common fc = c;
+    fc.model = cf.file("assembly", "fe");
+    fe = load_model(fc);
+  }
+  rom::AssembledModel am = rom::assemble_components(std::move(fe), parts, names);
+  core::ConstraintOptions co = am.constraint_options;
+  if (cf.has("assembly", "spc")) co.spc_set = int(cf.integer("assembly", "spc", 0));
+  core::ReducedSystem rs = core::apply_constraints(am.model, am.g, co);
+  core::ModalOptions o;
+  set_method(o, args);
+  o.n_modes = int(std::min<long>(args.n_modes.value_or(10), rs.aset.size()));
+  if (show_progress(c)) o.progress = progress_line;
+  ModesResult r;
+  r.source = c.model;
+  r.summary = core::ModalSolver(o).solve(rs.K, rs.M, r.modes);
+  if (o.progress) fmt::print(stderr, "\n");
+  if (!r.summary.converged) {
+    fmt::print(stderr, "error: {}: modes: {}\n", c.model, r.summary.message);
+    return 3;
+  }
+  r.shapes = rs.expand(r.modes.shapes, false);
+  r.dofs = am.g.gset;
+  r.solved_dofs = rs.aset.size();
+  r.constraints = fmt::format("assembly of {} reduced component(s){}; {}", parts.size(),
+                              am.model.grids.empty() ? "" : " and an FE part", rs.summary.report());
+  r.autospc = long(rs.summary.autospc.size());
+  r.producer = "flexrom modes (assembly)";
+  return report_modes(c, r);
+}
+
 }  // namespace
 
 int run_modes(const Common& c, const ModesArgs& args) {
   if (rom::is_reduced_model_file(c.model)) return run_modes_reduced(c, args);
+  if (c.model.size() > 5 && c.model.compare(c.model.size() - 5, 5, ".toml") == 0) return run_modes_assembly(c, args);
   core::Model m = load_model(c);
   core::ModalAnalysisOptions opt;
   opt.n_modes = args.n_modes;
@@ -164,7 +220,7 @@ Command add_modes_command(CLI::App& app) {
   auto c = std::make_shared<Common>();
   auto a = std::make_shared<ModesArgs>();
   auto* sub = app.add_subcommand("modes", "normal modes (SOL 103): frequency table, mode shapes");
-  c->add_to(sub, "Nastran bulk data file, or a reduced model (HDF5) from flexrom reduce");
+  c->add_to(sub, "Nastran bulk data file, a reduced model (HDF5) from flexrom reduce, or an assembly case (.toml)");
   sub->add_option("-n,--modes", a->n_modes, "number of modes (default: EIGRL ND, else 10)")->check(CLI::PositiveNumber);
   sub->add_option("-o,--output", c->output, "HDF5 results file");
   sub->add_option("--method", a->method, "eigensolver: block (block shift-invert Krylov), lanczos (Spectra), dense")

@@ -56,4 +56,26 @@ check "case file: same static check as the options" "True" \
 "$flexrom" reduce cb "$tmp/typo.toml" >/dev/null 2>"$tmp/e"; rc=$?
 check "case file typo: exit status" 2 "$rc"
 check "case file typo: message" "error: $tmp/typo.toml:9: [reduce]: unknown key 'mode'" "$(cat "$tmp/e")"
+# 7. an assembly case: a free-free beam split at grid 21 into two reduced halves (15 modes each),
+#    solved as one model; its first ten elastic frequencies against the whole beam's
+py "
+def deck(first, last, path):
+    s = 'SOL 103\\nCEND\\nBEGIN BULK\\nPARAM,COUPMASS,1\\nMAT1,1,7.0E10,,0.33,2700.\\nPBEAM,1,1,1.2E-3,8.0E-7,3.0E-7,0.,5.0E-7\\n'
+    for i in range(first, last + 1):
+        s += 'GRID,%d,,%.4f,%.4f,0.\\n' % (i, 0.05 * (i - 1), 0.001 * (i - 1))
+    for e in range(first, last):
+        s += 'CBEAM,%d,1,%d,%d,0.,1.,1.\\n' % (e, e, e + 1)
+    open(path, 'w').write(s + 'ENDDATA\\n')
+deck(1, 41, '$tmp/whole.bdf'); deck(1, 21, '$tmp/left.bdf'); deck(21, 41, '$tmp/right.bdf')"
+"$flexrom" reduce cb "$tmp/left.bdf" --boundary 21 -n 15 --no-check -o "$tmp/left.h5" -q &&
+  "$flexrom" reduce cb "$tmp/right.bdf" --boundary 21 -n 15 --first-spoint 910001 --no-check -o "$tmp/right.h5" -q
+check "halves reduced" 0 "$?"
+printf '[assembly]\ncomponents = ["left.h5", "right.h5"]\n' >"$tmp/assembly.toml"
+"$flexrom" modes "$tmp/assembly.toml" -n 16 --json >"$tmp/a.json" 2>"$tmp/e"; rc=$?
+check "modes ASSEMBLY.toml exit status" 0 "$rc"
+"$flexrom" modes "$tmp/whole.bdf" -n 16 --method dense --json >"$tmp/w.json" 2>/dev/null
+check "assembly: 36 DOFs, first ten elastic frequencies within 0.5 % of the whole beam" "36 True" \
+  "$(py "
+import json; a=json.load(open('$tmp/a.json')); w=json.load(open('$tmp/w.json'))['frequencies_hz']
+fa=a['frequencies_hz']; print(a['dofs'], all(abs(x-y) < 5e-3*y for x, y in zip(fa[6:16], w[6:16])))")"
 exit $fail

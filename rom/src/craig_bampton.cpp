@@ -284,13 +284,14 @@ ReducedModel craig_bampton(const Component& c, const CraigBamptonOptions& o, Cra
   ReducedModel r;
   r.K = Mat::Zero(nb + nm, nb + nm);
   r.M = Mat::Zero(nb + nm, nb + nm);
-  Mat Kib_t = Mat(p.K_ib).transpose();
-  r.K.topLeftCorner(nb, nb) = p.K_bb + Kib_t * psi;
+  // Sparse × dense products throughout: nothing of size n_i × n_i, and no dense copy of K_ib, M_ib.
+  r.K.topLeftCorner(nb, nb) = p.K_bb + Mat(p.K_ib.transpose() * psi);
   r.K.bottomRightCorner(nm, nm) = lambda_all.asDiagonal();
   Mat Mii_psi = p.M_ii * psi;
-  Mat Mbi_psi = Mat(p.M_ib).transpose() * psi;
+  Mat Mbi_psi = p.M_ib.transpose() * psi;
   r.M.topLeftCorner(nb, nb) = p.M_bb + Mbi_psi + Mbi_psi.transpose() + psi.transpose() * Mii_psi;
-  Mat Mbm = Mat(p.M_ib).transpose() * phi_all + Mii_psi.transpose() * phi_all;
+  Mat Mbm = p.M_ib.transpose() * phi_all;
+  Mbm.noalias() += Mii_psi.transpose() * phi_all;
   r.M.topRightCorner(nb, nm) = Mbm;
   r.M.bottomLeftCorner(nm, nb) = Mbm.transpose();
   r.M.bottomRightCorner(nm, nm).setIdentity();

@@ -6,6 +6,11 @@ add_library(flexrom_core
   src/beam_sections.cpp
   src/beam_element.cpp
   src/point_elements.cpp
+  src/laminate.cpp
+  src/shell_element.cpp
+  src/solid_element.cpp
+  src/element_quality.cpp
+  src/bdf_reader_shells_solids.cpp
   src/assembly.cpp
   src/constraints.cpp
   src/factorization.cpp

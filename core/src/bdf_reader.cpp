@@ -8,6 +8,8 @@
 
 #include "flexrom/core/beam_sections.h"
 #include "flexrom/core/bdf_fields.h"
+#include "flexrom/core/element_quality.h"
+#include "bdf_reader_shells_solids.h"
 
 namespace flexrom::core {
 
@@ -863,8 +865,8 @@ Model build_model(const Deck& deck) {
   m.executive = deck.executive;
   m.case_control = deck.case_control;
   Builder b{m, {}, {}};
-  using Handler = std::function<void(const CardFields&)>;
-  const std::map<std::string, Handler> handlers = {
+  using Handler = CardHandler;
+  std::map<std::string, Handler> handlers = {
       {"GRID", [&](const CardFields& f) { b.grid(f); }},
       {"CORD2R", [&](const CardFields& f) { b.cord2(f); }},
       {"CORD2C", [&](const CardFields& f) { b.cord2(f); }},
@@ -902,6 +904,7 @@ Model build_model(const Deck& deck) {
       {"EIGRL", [&](const CardFields& f) { b.eigrl(f); }},
       {"PARAM", [&](const CardFields& f) { b.param(f); }},
   };
+  add_shell_solid_handlers(m, handlers);
   for (const auto& card : deck.cards) {
     CardFields f(card);
     auto h = handlers.find(card.name);
@@ -915,6 +918,8 @@ Model build_model(const Deck& deck) {
   }
   resolve_coordinates(b);
   check_references(m);
+  check_shell_solid_references(m);
+  m.quality_warnings = element_quality_warnings(m);  // throws on a non-positive Jacobian
   return m;
 }
 

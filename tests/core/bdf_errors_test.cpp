@@ -61,8 +61,8 @@ TEST(BdfErrors, DuplicateGridId) {
 }
 
 TEST(BdfErrors, UnsupportedElement) {
-  EXPECT_EQ(message_of(kBase + "GRID,3,,1.,1.,0.\nGRID,4,,0.,1.,0.\nCQUAD4,1001,1,1,2,3,4\n"),
-            "err.bdf:8: CQUAD4 1001: card CQUAD4 is not supported by flexrom");
+  EXPECT_EQ(message_of(kBase + "GRID,3,,1.,1.,0.\nGRID,4,,0.,1.,0.\nCSHEAR,1001,1,1,2,3,4\n"),
+            "err.bdf:8: CSHEAR 1001: card CSHEAR is not supported by flexrom");
 }
 
 TEST(BdfErrors, MissingPropertyForCbar) {

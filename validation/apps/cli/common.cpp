@@ -21,6 +21,8 @@ core::Model load_model(const Common& c) {
   core::Model m = core::read_model(c.model);
   std::string ignored = core::ignored_cards_summary(m);
   if (!ignored.empty() && !c.quiet) fmt::print(stderr, "warning: {}: {}\n", c.model, ignored);
+  if (!c.quiet)
+    for (const auto& w : m.quality_warnings) fmt::print(stderr, "warning: {}: {}\n", c.model, w);
   return m;
 }
 

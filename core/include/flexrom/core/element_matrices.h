@@ -3,6 +3,7 @@
 // of its grids, resolved in the basic system (`basic = true`) or on scalar DOFs already in
 // the grids' displacement systems (`basic = false`, CELAS). Assembly rotates the basic ones.
 #include <Eigen/Dense>
+#include <array>
 #include <vector>
 
 #include "flexrom/core/model.h"
@@ -31,6 +32,31 @@ struct BeamGeometry {
   double length = 0;
 };
 BeamGeometry beam_geometry(const Model& model, const BeamElementCard& e);
+
+// Shell element geometry (shell_element.cpp): the element plane and axes. Quadrilaterals: e_z
+// along (X3 − X1) × (X4 − X2) (the mean plane of a warped quad), e_x bisecting the diagonals
+// (along G1→G2 for a rectangle); triangles: e_x along G1→G2, e_z = (X2 − X1) × (X3 − X1).
+// Nodes are projected onto the plane through the corners' centroid; `height` is each node's
+// distance above it (± h at the corners of a warped quad).
+struct ShellGeometry {
+  int n = 0;                                // nodes
+  Eigen::Matrix3d frame;                    // rows e_x, e_y, e_z (basic)
+  Eigen::Vector3d centre;                   // centroid of the corners (basic)
+  std::array<Eigen::Vector2d, 8> xy;        // node coordinates in the plane
+  std::array<double, 8> height{};           // node heights above the plane
+  double material_angle = 0;                // material axis from e_x (radians), THETA or MCID
+};
+ShellGeometry shell_geometry(const Model& model, const ShellElement& e);
+
+// Jacobian determinants of the isoparametric map at the element's corners (shell: in its plane;
+// solid: 3D), for quality checks; the element's integration points are checked on assembly.
+std::vector<double> shell_corner_jacobians(const ShellGeometry& g, ShellElement::Kind kind);
+std::vector<double> solid_corner_jacobians(const Model& model, const SolidElement& e);
+
+// CQUAD4/CTRIA3/CQUAD8/CTRIA6 with PSHELL or PCOMP; PARAM,K6ROT sets the drilling stiffness.
+ElementMatrices shell_matrices(const Model& model, const ShellElement& e, const MassOptions& mo);
+// CHEXA/CPENTA/CTETRA with PSOLID (MAT1): translations only (rotational rows and columns zero).
+ElementMatrices solid_matrices(const Model& model, const SolidElement& e, const MassOptions& mo);
 
 ElementMatrices beam_matrices(const Model& model, const BeamElementCard& e, const MassOptions& mo);
 ElementMatrices rod_matrices(const Model& model, const RodElement& e, const MassOptions& mo);

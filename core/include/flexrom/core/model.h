@@ -191,6 +191,83 @@ struct EigrlCard {
   SourceLocation where;
 };
 
+// ---- Shells and solids (CQUAD4, CTRIA3, CQUAD8, CTRIA6, PSHELL, PCOMP, MAT2, MAT8, CHEXA, CPENTA,
+// CTETRA, PSOLID). Formulations: shell_element.cpp, laminate.cpp, solid_element.cpp.
+
+struct Mat2 {  // anisotropic plane-stress material: G11 G12 G13 G22 G23 G33 (symmetric 3x3)
+  int id = 0;
+  Mat3 G = Mat3::Zero();  // on (ε1, ε2, γ12)
+  double rho = 0;
+  SourceLocation where;
+};
+
+struct Mat8 {  // orthotropic plane-stress material (shell plies)
+  int id = 0;
+  double E1 = 0, E2 = 0, nu12 = 0, G12 = 0;
+  double G1z = 0, G2z = 0;  // transverse shear moduli; 0 = blank (rigid in shear)
+  double rho = 0;
+  SourceLocation where;
+};
+
+struct ShellProperty {  // PSHELL
+  int id = 0;
+  int mid1 = 0, mid2 = 0, mid3 = 0, mid4 = 0;  // 0 = blank
+  double t = 0;
+  double bending_ratio = 1.0;      // 12I/T³
+  double shear_ratio = 0.833333;   // TS/T
+  double nsm = 0;                  // non-structural mass per area
+  double z1 = 0, z2 = 0;           // fibre distances for stress (no effect on K, M)
+  SourceLocation where;
+};
+
+struct Ply {
+  int mid = 0;
+  double t = 0;
+  double theta = 0;  // degrees, from the element's material axis
+};
+
+struct CompositeProperty {  // PCOMP
+  int id = 0;
+  std::optional<double> z0;  // bottom surface from the reference plane; blank: −total/2
+  double nsm = 0;
+  std::string lam;           // "", "SYM", "MEM", "BEND"
+  std::vector<Ply> plies;    // as given on the card (one half for SYM)
+  std::vector<Ply> layup() const;  // every ply through the thickness, bottom to top
+  double thickness() const;
+  SourceLocation where;
+};
+
+struct ShellElement {  // CQUAD4, CTRIA3, CQUAD8, CTRIA6
+  enum class Kind { CQUAD4, CTRIA3, CQUAD8, CTRIA6 };
+  int id = 0, pid = 0;
+  Kind kind = Kind::CQUAD4;
+  std::vector<int> grids;  // corners, then mid-side nodes (all of them: none may be left out)
+  double theta = 0;        // material angle (degrees) when mcid < 0
+  int mcid = -1;           // material coordinate system (>= 0) instead of THETA
+  double zoffs = 0;        // grid plane -> element reference plane, along the element normal
+  int tflag = 0;           // 0: corner thicknesses are values; 1: fractions of PSHELL T
+  std::vector<std::optional<double>> corner_t;  // T1..Tn (blank: PSHELL T)
+  SourceLocation where;
+  const char* card() const;
+  int corners() const { return kind == Kind::CQUAD4 || kind == Kind::CQUAD8 ? 4 : 3; }
+};
+
+struct SolidProperty {  // PSOLID
+  int id = 0, mid = 0;
+  int cordm = 0;
+  std::string integration;  // ISOP as given (read; the element uses its default rule)
+  SourceLocation where;
+};
+
+struct SolidElement {  // CHEXA (8, 20), CPENTA (6), CTETRA (4, 10)
+  enum class Kind { CHEXA, CPENTA, CTETRA };
+  int id = 0, pid = 0;
+  Kind kind = Kind::CHEXA;
+  std::vector<int> grids;  // Nastran's order: corners, then mid-side nodes
+  SourceLocation where;
+  const char* card() const;
+};
+
 struct DofRef {
   int grid = 0;
   int component = 0;  // 1..6
@@ -226,6 +303,16 @@ struct Model {
   std::map<int, std::vector<int>> set1;
   std::map<std::string, std::string> params;
   std::map<std::string, int> ignored_cards;  // cards without effect on flexrom's results
+  std::map<int, Mat2> mat2s;
+  std::map<int, Mat8> mat8s;
+  std::map<int, ShellProperty> shell_props;
+  std::map<int, CompositeProperty> composite_props;
+  std::map<int, ShellElement> shells;
+  std::map<int, SolidProperty> solid_props;
+  std::map<int, SolidElement> solids;
+  // Element quality (warp, skew, aspect ratio, Jacobian ratio) beyond the usual limits: one line
+  // per metric and element type, filled on reading (element_quality.h).
+  std::vector<std::string> quality_warnings;
 
   // PARAM helpers with Nastran's defaults.
   double param_real(const std::string& name, double fallback) const;

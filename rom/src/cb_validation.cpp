@@ -12,32 +12,14 @@
 
 namespace flexrom::rom {
 
-StaticCheck check_static(const Component& c, const ReducedModel& r, const std::vector<DofRef>& held,
-                         const StaticCheckOptions& o) {
-  StaticCheck out;
-  long row = r.output_row({o.load_grid, 1});
-  if (row < 0) throw InputError(fmt::format("static check: GRID {} is not an output grid of the reduced model", o.load_grid));
-  // The load on the g-set: magnitude · direction on the grid's translations (its CD system).
-  Eigen::Vector3d f3 = o.magnitude * o.direction.normalized();
-  std::vector<DofRef> loaded = {{o.load_grid, 1}, {o.load_grid, 2}, {o.load_grid, 3}};
+namespace {
 
-  // Full model: the held DOFs play the "boundary" of a partition, the rest is solved.
-  Partition p = partition(c.a, held);
-  Eigen::MatrixXd unit = interior_unit_loads(c, p, loaded);
-  if (unit.cols() != 3) throw InputError(fmt::format("static check: GRID {} is held; load another grid", o.load_grid));
-  core::Factorization factor;
-  core::FactorizationSummary fs = factor.factorize(p.K_ii, o.factorization);
-  if (!fs.ok) {
-    out.message = "the stiffness without the held DOFs is singular: they do not hold the component";
-    return out;
-  }
-  Eigen::VectorXd u_f = factor.solve(Eigen::MatrixXd(unit * f3));
-  Eigen::VectorXd u_a = Eigen::VectorXd::Zero(c.a.aset.size());
-  for (long k = 0; k < p.n_interior(); ++k) u_a[p.interior[size_t(k)]] = u_f[k];
-  Eigen::VectorXd u_g = c.a.T * u_a;
-  for (int k = 0; k < 3; ++k) out.d_full[k] = u_g[c.g.gset.index(o.load_grid, k + 1)];
-
-  // Reduced model: f_r = Rᵀ f on the load grid's recovery rows; K_r on the coordinates not held.
+// u = R q of the reduced model held at `held`, loaded by f3 on the load grid's translations.
+Eigen::Vector3d reduced_deflection(const ReducedModel& r, const std::vector<DofRef>& held, const Eigen::Vector3d& f3,
+                                   int load_grid, std::string& message) {
+  long row = r.output_row({load_grid, 1});
+  if (row < 0) throw InputError(fmt::format("static check: GRID {} is not an output grid of the reduced model", load_grid));
+  // f_r = Rᵀ f on the load grid's recovery rows; K_r on the coordinates not held.
   std::vector<long> free;
   long n_held = 0;
   for (long k = 0; k < r.size(); ++k) {
@@ -58,20 +40,59 @@ StaticCheck check_static(const Component& c, const ReducedModel& r, const std::v
   }
   Eigen::LLT<Eigen::MatrixXd> llt(Kf);
   if (llt.info() != Eigen::Success) {
-    out.message = "the reduced stiffness without the held DOFs is not positive definite";
-    return out;
+    message = "the reduced stiffness without the held DOFs is not positive definite";
+    return Eigen::Vector3d::Zero();
   }
   Eigen::VectorXd qf = llt.solve(ff), q = Eigen::VectorXd::Zero(r.size());
   for (long i = 0; i < nf; ++i) q[free[size_t(i)]] = qf[i];
-  out.d_red = r.recovery.middleRows(row, 3) * q;
-  double df = out.d_full.norm();
-  if (!(df > 0)) {
-    out.message = "the full model does not deflect at the load grid";
+  return r.recovery.middleRows(row, 3) * q;
+}
+
+}  // namespace
+
+std::vector<StaticCheck> check_static(const Component& c, const std::vector<const ReducedModel*>& models,
+                                      const std::vector<DofRef>& held, const StaticCheckOptions& o) {
+  // The load on the g-set: magnitude · direction on the grid's translations (its CD system).
+  Eigen::Vector3d f3 = o.magnitude * o.direction.normalized();
+  std::vector<DofRef> loaded = {{o.load_grid, 1}, {o.load_grid, 2}, {o.load_grid, 3}};
+  std::vector<StaticCheck> out(models.size());
+
+  // Full model, once for all reduced models: the held DOFs play the "boundary" of a partition.
+  Partition p = partition(c.a, held);
+  Eigen::MatrixXd unit = interior_unit_loads(c, p, loaded);
+  if (unit.cols() != 3) throw InputError(fmt::format("static check: GRID {} is held; load another grid", o.load_grid));
+  core::Factorization factor;
+  core::FactorizationSummary fs = factor.factorize(p.K_ii, o.factorization);
+  if (!fs.ok) {
+    for (auto& sc : out) sc.message = "the stiffness without the held DOFs is singular: they do not hold the component";
     return out;
   }
-  out.delta_d_percent = (df - out.d_red.norm()) / df * 100;
-  out.ok = true;
+  Eigen::VectorXd u_f = factor.solve(Eigen::MatrixXd(unit * f3));
+  Eigen::VectorXd u_a = Eigen::VectorXd::Zero(c.a.aset.size());
+  for (long k = 0; k < p.n_interior(); ++k) u_a[p.interior[size_t(k)]] = u_f[k];
+  Eigen::VectorXd u_g = c.a.T * u_a;
+  Eigen::Vector3d d_full;
+  for (int k = 0; k < 3; ++k) d_full[k] = u_g[c.g.gset.index(o.load_grid, k + 1)];
+
+  for (size_t m = 0; m < models.size(); ++m) {
+    StaticCheck& sc = out[m];
+    sc.d_full = d_full;
+    sc.d_red = reduced_deflection(*models[m], held, f3, o.load_grid, sc.message);
+    if (!sc.message.empty()) continue;
+    double df = d_full.norm();
+    if (!(df > 0)) {
+      sc.message = "the full model does not deflect at the load grid";
+      continue;
+    }
+    sc.delta_d_percent = (df - sc.d_red.norm()) / df * 100;
+    sc.ok = true;
+  }
   return out;
+}
+
+StaticCheck check_static(const Component& c, const ReducedModel& r, const std::vector<DofRef>& held,
+                         const StaticCheckOptions& o) {
+  return check_static(c, std::vector<const ReducedModel*>{&r}, held, o).front();
 }
 
 ForceComparison compare_forces(const Eigen::Vector3d& f_full, const Eigen::Vector3d& f_red) {

@@ -97,9 +97,10 @@ void step1(const std::string& dir, int n_modes) {
     std::vector<rom::DofRef> held = rom::grid_dofs(l.a, l.g, b.held);
     rom::StaticCheckOptions so;
     so.load_grid = b.load_grid;
-    rom::StaticCheck plain = rom::check_static({l.model, l.g, l.a}, reduce(l, boundary, n_modes, {}, {b.load_grid}), held, so);
-    rom::StaticCheck res =
-        rom::check_static({l.model, l.g, l.a}, reduce(l, boundary, n_modes, {b.load_grid}, {b.load_grid}), held, so);
+    rom::ReducedModel without = reduce(l, boundary, n_modes, {}, {b.load_grid});
+    rom::ReducedModel with = reduce(l, boundary, n_modes, {b.load_grid}, {b.load_grid});
+    std::vector<rom::StaticCheck> sc = rom::check_static({l.model, l.g, l.a}, {&without, &with}, held, so);
+    const rom::StaticCheck &plain = sc[0], &res = sc[1];
     check(plain.ok && res.ok, std::string(b.name) + ": " + plain.message + res.message);
     fmt::print("  {:<18} {:>8} {:12.5e} {:14.4f} {:14.2e} {:12.2f}\n", b.name, b.load_grid, res.d_full.norm(),
                plain.delta_d_percent, res.delta_d_percent, b.paper);

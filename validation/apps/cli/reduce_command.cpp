@@ -167,13 +167,17 @@ int run_reduce_cb(const Common& c, const ReduceArgs& args) {
     rom::StaticCheckOptions so;
     so.load_grid = check_grid;
     std::vector<DofRef> held = args.hold.empty() ? o.boundary : parse_boundary(args.hold, a, g);
-    sc = rom::check_static({m, g, a}, r, held, so);
+    rom::ReducedModel plain;
+    std::vector<const rom::ReducedModel*> models = {&r};
     if (r.count(rom::ReducedModel::Kind::Residual)) {
-      rom::ReducedModel plain = r;
+      plain = r;
       for (long k = 0; k < plain.size(); ++k)
         if (plain.coordinates[size_t(k)].kind == rom::ReducedModel::Kind::Residual) plain.recovery.col(k).setZero();
-      sc_nores = rom::check_static({m, g, a}, plain, held, so);
+      models.push_back(&plain);
     }
+    std::vector<rom::StaticCheck> checks = rom::check_static({m, g, a}, models, held, so);
+    sc = checks[0];
+    if (checks.size() > 1) sc_nores = checks[1];
     if (!sc->ok) {
       fmt::print(stderr, "error: {}: reduce cb: static check: {}\n", c.model, sc->message);
       return 3;

@@ -8,6 +8,7 @@
 //   ΔF% = (|F_full| − |F_red|) / |F_full| × 100,  θ = angle(F_full, F_red).
 #include <Eigen/Dense>
 #include <string>
+#include <vector>
 
 #include "flexrom/rom/craig_bampton.h"
 
@@ -32,6 +33,10 @@ struct StaticCheck {
 // DOF of the reduced model.
 StaticCheck check_static(const Component& c, const ReducedModel& r, const std::vector<DofRef>& held,
                          const StaticCheckOptions& options);
+// Several reduced models of the same component (e.g. with and without residual vectors) against
+// one full solution.
+std::vector<StaticCheck> check_static(const Component& c, const std::vector<const ReducedModel*>& models,
+                                      const std::vector<DofRef>& held, const StaticCheckOptions& options);
 
 struct ForceComparison {
   double delta_f_percent = 0;  // Eq. 4

@@ -86,17 +86,16 @@ ResidualVectors residual_vectors(const Partition& p, const core::Factorization& 
   ResidualVectors out;
   if (F_i.cols() == 0) return out;
   Mat X = factor.solve(F_i);
-  for (int pass = 0; pass < 2 && phi.cols() > 0; ++pass) {
-    Mat MPhi = p.M_ii * phi;
-    X.noalias() -= phi * (MPhi.transpose() * X);
+  // Scale for "dependent": the largest M-norm² of the unprojected vectors.
+  const double ref = (X.transpose() * (p.M_ii * X)).diagonal().maxCoeff();
+  if (phi.cols() > 0) {
+    const Mat MPhi = p.M_ii * phi;
+    for (int pass = 0; pass < 2; ++pass) X.noalias() -= phi * (MPhi.transpose() * X);
   }
   Mat MX = p.M_ii * X;
   Mat G = X.transpose() * MX;
   G = 0.5 * (G + G.transpose());
-  // Scale so that "relative M-norm" compares the projected vectors with the unprojected ones.
   Eigen::SelfAdjointEigenSolver<Mat> eg(G);
-  Mat Xraw = factor.solve(F_i);
-  double ref = (Xraw.transpose() * (p.M_ii * Xraw)).diagonal().maxCoeff();
   std::vector<long> keep;
   for (long k = 0; k < G.rows(); ++k)
     if (eg.eigenvalues()[k] > drop * ref) keep.push_back(k);

@@ -1,41 +1,82 @@
 #include "flexrom/core/block_krylov.h"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <random>
+#include <thread>
+#include <vector>
 
 namespace flexrom::core {
 namespace {
 
 using Mat = Eigen::MatrixXd;
+using Vec = Eigen::VectorXd;
 
-// Makes V M-orthogonal to Q (given MQ = M Q) and M-orthonormal within itself, two passes of
-// block classical Gram–Schmidt (the second re-orthogonalizes); returns MV = M V of the result.
-// M V is recomputed after each pass rather than updated: the update cancels when V is nearly in
-// span(Q), and an inexact M Q corrupts the Rayleigh–Ritz matrix. Directions already in span(Q)
-// or linearly dependent are dropped.
-Mat m_orthonormalize(const Mat& Q, const Mat& MQ, long q, Mat& V, const SparseMatrix& M) {
-  Mat MV;
-  for (int pass = 0; pass < 2; ++pass) {
-    if (q > 0) V.noalias() -= Q.leftCols(q) * (MQ.leftCols(q).transpose() * V);
-    MV = M.selfadjointView<Eigen::Lower>() * V;
-    Mat G = V.transpose() * MV;
-    G = 0.5 * (G + G.transpose());
-    Eigen::SelfAdjointEigenSolver<Mat> es(G);
-    double dmax = es.eigenvalues().maxCoeff();
-    std::vector<long> keep;
-    for (long i = 0; i < G.rows(); ++i)
-      if (dmax > 0 && es.eigenvalues()[i] > 1e-20 * dmax) keep.push_back(i);
-    Mat B(G.rows(), long(keep.size()));
-    for (size_t k = 0; k < keep.size(); ++k)
-      B.col(long(k)) = es.eigenvectors().col(keep[k]) / std::sqrt(es.eigenvalues()[keep[k]]);
-    V = V * B;
-    MV = MV * B;
+// M-orthonormalizes a block within itself: given U and MU = M U, replaces them by U B and MU B
+// with (U B)ᵀ M (U B) = I and returns R = B⁺, so that U_old = U_new R (up to the dropped
+// directions). B comes from the eigen-decomposition of the Gram matrix G = Uᵀ M U = V D Vᵀ:
+// B = V_k D_k^{-1/2}, R = D_k^{1/2} V_kᵀ over the kept eigenvalues d > drop (an absolute
+// threshold on squared M-norms): directions below it are round-off and are deflated (Grimes,
+// Lewis, Simon 1994, §4), so the block may shrink.
+Mat orthonormalize_within(Mat& U, Mat& MU, double drop) {
+  Mat G = U.transpose() * MU;
+  G = 0.5 * (G + G.transpose());
+  Eigen::SelfAdjointEigenSolver<Mat> es(G);
+  std::vector<long> keep;
+  for (long i = G.rows() - 1; i >= 0; --i)  // descending
+    if (es.eigenvalues()[i] > drop && es.eigenvalues()[i] > 0) keep.push_back(i);
+  const long k = long(keep.size());
+  Mat B(G.rows(), k), R(k, G.rows());
+  for (long c = 0; c < k; ++c) {
+    double d = std::sqrt(es.eigenvalues()[keep[size_t(c)]]);
+    B.col(c) = es.eigenvectors().col(keep[size_t(c)]) / d;
+    R.row(c) = es.eigenvectors().col(keep[size_t(c)]).transpose() * d;
   }
-  return MV;
+  U = U * B;
+  MU = MU * B;
+  return R;
 }
+
+// Rows [j0, j1) of Yᵀ = (A X)ᵀ for a full symmetric CSC matrix A and Xᵀ (b × n, column-major):
+// yⱼ = Σ_p val[p] x_{inner[p]}. Cloned for AVX2 (dispatched at load time), 2-wide SSE2 otherwise.
+__attribute__((target_clones("avx2", "default"))) void symmetric_sweep(const long* outer, const long* inner,
+                                                                       const double* val, const double* Xt,
+                                                                       double* Yt, long b, long j0, long j1) {
+  for (long j = j0; j < j1; ++j) {
+    double* __restrict y = Yt + j * b;
+    for (long k = 0; k < b; ++k) y[k] = 0;
+    for (long p = outer[j]; p < outer[j + 1]; ++p) {
+      const double v = val[p];
+      const double* __restrict x = Xt + inner[p] * b;
+      for (long k = 0; k < b; ++k) y[k] += v * x[k];
+    }
+  }
+}
+
+// The same without transposing: rows [j0, j1) of Y = A X, X and Y column-major n × b. For each
+// row j the b columns are 2b sequential streams (the rows i of column j lie near j), which the
+// prefetchers follow; no vectorization across columns, so it wins only for very sparse A (a
+// lumped or nearly diagonal M), where the two n × b transpositions would dominate.
+void symmetric_gather(const long* outer, const long* inner, const double* val, const double* X, double* Y, long n,
+                      long b, long j0, long j1) {
+  std::vector<double> acc(size_t(b), 0.0);
+  for (long j = j0; j < j1; ++j) {
+    std::fill(acc.begin(), acc.end(), 0.0);
+    for (long p = outer[j]; p < outer[j + 1]; ++p) {
+      const double v = val[p];
+      const double* x = X + inner[p];
+      for (long c = 0; c < b; ++c) acc[size_t(c)] += v * x[c * n];
+    }
+    for (long c = 0; c < b; ++c) Y[c * n + j] = acc[size_t(c)];
+  }
+}
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 double norm1(const SparseMatrix& A) {  // max column sum (K and M are stored in full)
   Eigen::VectorXd col = Eigen::VectorXd::Zero(A.cols());
@@ -46,10 +87,70 @@ double norm1(const SparseMatrix& A) {  // max column sum (K and M are stored in 
 
 }  // namespace
 
+SymmetricProduct::SymmetricProduct(const SparseMatrix& A) : A_(&A) {
+  long lower = 0, upper = 0;
+  for (long k = 0; k < A.outerSize(); ++k)
+    for (SparseMatrix::InnerIterator it(A, k); it; ++it) {
+      if (it.row() > it.col()) ++lower;
+      if (it.row() < it.col()) ++upper;
+    }
+  if (lower != upper) {  // lower (or odd) storage: the symmetric matrix its lower triangle defines
+    full_ = A.selfadjointView<Eigen::Lower>();
+    A_ = &full_;
+  } else if (!A.isCompressed()) {
+    full_ = A;
+    A_ = &full_;
+  }
+  full_.makeCompressed();
+}
+
+// Column j of the (full, symmetric) CSC matrix is row j, so Yᵀ(:, j) = Σ_i A(i, j) Xᵀ(:, i):
+// one sweep over A for all columns of X, with contiguous b-vectors (Eigen's sparse × dense
+// product sweeps A once per column of X, and its self-adjoint view scatters into strided rows).
+Eigen::MatrixXd SymmetricProduct::operator()(const Eigen::MatrixXd& X) const {
+  const SparseMatrix& A = *A_;
+  const long n = A.cols(), c = X.cols();
+  const bool sparse_rows = A.nonZeros() <= 16 * std::max<long>(n, 1);
+  Eigen::MatrixXd Xt, Yt, Y;
+  if (sparse_rows) {
+    Y.resize(n, c);
+  } else {
+    Xt = X.transpose();
+    Yt.resize(c, n);
+  }
+  auto sweep = [&](long j0, long j1) {
+    if (sparse_rows)
+      symmetric_gather(A.outerIndexPtr(), A.innerIndexPtr(), A.valuePtr(), X.data(), Y.data(), n, c, j0, j1);
+    else
+      symmetric_sweep(A.outerIndexPtr(), A.innerIndexPtr(), A.valuePtr(), Xt.data(), Yt.data(), c, j0, j1);
+  };
+  const long threads = std::clamp<long>(long(std::thread::hardware_concurrency()), 1, 4);
+  if (threads == 1 || double(A.nonZeros()) * double(c) < 4e6) {
+    sweep(0, n);
+  } else {
+    std::vector<std::thread> pool;
+    for (long t = 1; t < threads; ++t) pool.emplace_back(sweep, n * t / threads, n * (t + 1) / threads);
+    sweep(0, n / threads);
+    for (auto& th : pool) th.join();
+  }
+  if (sparse_rows) return Y;
+  return Yt.transpose();
+}
+
+std::string BlockKrylovOptions::validate() const {
+  if (n_eigen < 1) return "n_eigen must be at least 1";
+  if (block_size < 0 || basis_size < 0) return "block_size and basis_size must not be negative";
+  if (basis_size > 0 && block_size > 0 && basis_size < 2 * block_size) return "basis_size must be at least 2 blocks";
+  if (max_restarts < 0) return "max_restarts must not be negative";
+  if (start_factor < 1) return "start_factor must be at least 1";
+  if (!(tolerance > 0 && tolerance < 1)) return "tolerance must lie in (0, 1)";
+  return {};
+}
+
 Eigen::VectorXd eigen_residuals(const SparseMatrix& K, const SparseMatrix& M, const Eigen::MatrixXd& X,
                                 const Eigen::VectorXd& lambda, double sigma) {
-  Eigen::MatrixXd KX = K.selfadjointView<Eigen::Lower>() * X;
-  Eigen::MatrixXd MX = M.selfadjointView<Eigen::Lower>() * X;
+  Eigen::MatrixXd KX = SymmetricProduct(K)(X);
+  Eigen::MatrixXd MX = SymmetricProduct(M)(X);
   double nk = -1, nm = -1;
   Eigen::VectorXd res(X.cols());
   for (long i = 0; i < X.cols(); ++i) {
@@ -67,132 +168,237 @@ Eigen::VectorXd eigen_residuals(const SparseMatrix& K, const SparseMatrix& M, co
   return res;
 }
 
+// Block shift-invert Lanczos (block_krylov.h). Notation: Q (n × cap) holds the M-orthonormal
+// basis; columns [0, q) have their image A Q in the projected matrix H, columns [q, qn) are the
+// newest block, whose image the next step computes, and MB = M Q_{q:qn} is its right-hand side.
+// H (cap × cap) holds the coefficients of the block Arnoldi relation
+//   A Q_{0:q} = Q_{0:qn} H_{0:qn, 0:q};
+// its leading q × q part is Qᵀ M A Q, symmetric up to round-off (symmetrized for the
+// Rayleigh–Ritz step), block tridiagonal after a plain start and arrow-shaped after a thick
+// restart. M Q is not stored (products with M are cheap next to the dense passes over Q on a
+// memory-bound machine, and it halves the memory).
 BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseMatrix& M,
                                      const BlockKrylovOptions& o) {
+  if (auto msg = o.validate(); !msg.empty()) throw std::invalid_argument("block_krylov_eigen: " + msg);
   BlockKrylovResult r;
   const long n = M.rows();
-  const long nev = o.n_eigen;
-  // Defaults measured on a 50k-DOF beam lattice (20 modes): a block of b right-hand sides costs
-  // about as much as 2.5 single solves at b = 10 and 1.5 at b = 4, while the Krylov depth m/b
-  // sets the restarts; b = nev/4 in [4, 12] and m = 4 nev gave the fewest solve-equivalents.
-  const long b = o.block_size > 0 ? o.block_size : std::clamp<long>(nev / 4, 4, 12);
-  long m = o.basis_size > 0 ? o.basis_size : std::max<long>(4 * nev, 3 * nev + 2 * b);
-  m = std::min<long>((m + b - 1) / b * b, n);
-  const long keep = std::min<long>(std::max<long>(nev + b, m / 2), m - b);
+  const long nev = std::min<long>(o.n_eigen, n);
+  // Block size: the wanted modes plus a margin, so that the block Krylov polynomial separates
+  // θ_nev from θ_{b+1} (convergence of pair i goes with (θ_i − θ_{b+1}) / θ_{b+1}). A block of b
+  // right-hand sides costs about t₀ + b t₁ with t₀ ≈ 10 t₁ (the factor is read once per block).
+  // Measured for 20 modes (tools/bench/README.md): on a 50k-DOF plate grillage b = 24 took 9
+  // block solves, b = 32 8, b = 48 7; on the 50k wing box, whose panel modes cluster above the
+  // fourth mode, b = 16, 24, 32 took 18, 15, 13 with a basis of 10 blocks (16 with 6 blocks
+  // at b = 24). Capped at 48: wider blocks cost more than they save.
+  long b = o.block_size > 0 ? o.block_size : std::min<long>(nev + std::max<long>(4, nev / 5), 48);
+  // Small models: room for nev kept vectors and two blocks after a restart.
+  b = std::clamp<long>(b, 1, std::max<long>(1, (n - nev) / 4));
+  long m = o.basis_size > 0 ? o.basis_size : std::max<long>(10 * b, 2 * nev + 2 * b);
+  m = (m + b - 1) / b * b;
+  long cap = std::min<long>(m + b, n);  // columns of Q: basis plus the newest block
+  r.block_size = b;
+  r.basis_size = cap - b;
   auto t_solves = std::chrono::duration<double>::zero();
+  const double eps = std::numeric_limits<double>::epsilon();
 
-  auto spmm = [&](const Mat& V) -> Mat { return M.selfadjointView<Eigen::Lower>() * V; };
-  auto solve = [&](const Mat& MV) {  // A V = (K − σM)⁻¹ (M V)
+  SymmetricProduct Mop(M);
+  double t_multiply = 0, t_basis = 0, t_ritz = 0;
+  auto spmm = [&](const Mat& V) -> Mat {
+    auto t0 = Clock::now();
+    Mat Y = Mop(V);
+    t_multiply += since(t0);
+    return Y;
+  };
+  // A V = (K − σM)⁻¹ (M V) for the columns of M V.
+  auto solve = [&](const Mat& MV) -> Mat {
     auto t0 = std::chrono::steady_clock::now();
-    Mat X = shifted.solve(MV);
+    Mat X(n, MV.cols());
+    shifted.solve_inplace(MV.data(), X.data(), MV.cols());
     t_solves += std::chrono::steady_clock::now() - t0;
     ++r.block_solves;
     r.vector_solves += MV.cols();
     return X;
   };
 
-  std::mt19937_64 rng(o.seed);
-  std::normal_distribution<double> normal;
-  Mat V(n, b);
-  for (long i = 0; i < V.size(); ++i) V.data()[i] = normal(rng);
-  V = solve(spmm(V));  // one filtering step: starts in the operator's range (drops massless directions)
+  Mat Q(n, cap), H = Mat::Zero(cap, cap), MB;
+  long q = 0, qn = 0;
+  long p0 = 0;  // the block before the newest starts at column p0 (its coupling H_{q:qn, p0:q})
 
-  // Basis Q, MQ = M Q and W = A Q, allocated once; q columns in use.
-  Mat Q(n, m), MQ(n, m), W(n, m);
-  long q = 0;
-  double previous_worst = std::numeric_limits<double>::infinity();
-  for (int cycle = 0; cycle <= o.max_restarts; ++cycle) {
-    while (q < m) {
-      Mat MV = m_orthonormalize(Q, MQ, q, V, M);
-      if (V.cols() == 0) break;  // invariant subspace found
-      long c = std::min<long>(V.cols(), m - q);
-      Q.middleCols(q, c) = V.leftCols(c);
-      MQ.middleCols(q, c) = MV.leftCols(c);
-      W.middleCols(q, c) = solve(MV.leftCols(c));
-      V = W.middleCols(q, c);
-      q += c;
+  // Appends the M-orthonormal part of U to the basis as columns [qn, qn + k) and returns k; on
+  // return C (qn × c) and R (k × c) satisfy U_in = Q_{0:qn} (C_in + C) + Q_{qn:qn+k} R.
+  // One block classical Gram–Schmidt pass against all of Q, then normalization. U arrives with
+  // the Lanczos recurrence's large components already removed, so the pass only takes out
+  // round-off; a second pass follows when it removed much of a column (Daniel, Gragg, Kaufman,
+  // Stewart 1976 criterion) or the normalization was ill-conditioned, since round-off left along
+  // Q grows by R's condition number and the block's own orthonormality error by its square.
+  auto extend = [&](Mat U, Mat& C, Mat& R, double scale2) {
+    auto t0 = Clock::now();
+    const double t_multiply0 = t_multiply;
+    const long c = U.cols();
+    C = Mat::Zero(qn, c);
+    Mat MU = spmm(U);
+    Vec before = (U.transpose() * MU).diagonal();
+    if (qn > 0) {
+      C = Q.leftCols(qn).transpose() * MU;
+      U.noalias() -= Q.leftCols(qn) * C;
+      MU = spmm(U);
     }
-    // Rayleigh–Ritz: H = (MQ)ᵀ A Q
-    long k = q;
-    Mat H = MQ.leftCols(k).transpose() * W.leftCols(k);
-    H = 0.5 * (H + H.transpose());
-    Eigen::SelfAdjointEigenSolver<Mat> es(H);
-    Eigen::VectorXd theta = es.eigenvalues().reverse();  // descending
-    Mat Y = es.eigenvectors().rowwise().reverse();
-    long want = std::min(nev, k);
-    long kk = std::min(keep, k);
-    Mat X = Q.leftCols(k) * Y.leftCols(kk);
-    Mat AX = W.leftCols(k) * Y.leftCols(kk);
-    // Convergence on the operator residual ‖A x − θ x‖ / ‖θ x‖. Its round-off floor is about
-    // ε θ_max / θ (rigid-body modes make θ_max = 1/|σ| large); the residual of K φ = λ M φ is
-    // that times up to ‖K − σM‖ / (λ − σ). ModalSolver polishes the result (see there).
-    Eigen::VectorXd res(kk);
-    Mat R = AX - X * theta.head(kk).asDiagonal();
-    for (long i = 0; i < kk; ++i) {
-      double d = std::abs(theta[i]) * X.col(i).norm();
-      res[i] = R.col(i).norm() / (d > 0 ? d : 1);
+    Vec after = (U.transpose() * MU).diagonal();
+    // Squared M-norms below (ε/10)² of the block's scale are round-off: deflated.
+    double ref = scale2;
+    for (long i = 0; i < c; ++i) ref = std::max(ref, before[i]);
+    bool again = false;
+    for (long i = 0; i < c; ++i) again = again || after[i] < 0.25 * before[i];
+    R = orthonormalize_within(U, MU, 1e-2 * eps * eps * ref);
+    // A Gram-matrix normalization leaves an error of about ε κ(R)² in Uᵀ M U: redo it (and the
+    // projection) when κ(R) > 100.
+    if (R.rows() > 0) {
+      Eigen::JacobiSVD<Mat> sv(R);
+      double smax = sv.singularValues()(0), smin = sv.singularValues()(sv.singularValues().size() - 1);
+      again = again || smin < 1e-2 * smax;
     }
-    // Done at tolerance/100, or at tolerance once a restart no longer halves the worst
-    // residual (its round-off floor is reached).
-    double worst = want ? res.head(want).maxCoeff() : 0.0;
-    if (o.progress) o.progress(cycle, int((res.head(want).array() <= o.tolerance).count()), worst);
-    bool done = want == nev && (worst <= 1e-2 * o.tolerance || (worst <= o.tolerance && worst > 0.5 * previous_worst));
-    previous_worst = worst;
-    bool exhausted = q < m;  // the Krylov space became invariant: nothing more to find
-    if (done || cycle == o.max_restarts || exhausted) {
-      r.converged = done || (exhausted && (res.head(want).array() <= o.tolerance).all());
-      r.restarts = cycle;
-      if (!o.polish || want == 0) {
-        r.theta = theta.head(want);
-        r.vectors = X.leftCols(want);
-        r.residuals = res.head(want);
-        break;
+    if (R.rows() > 0 && again) {
+      if (qn > 0) {
+        Mat C2 = Q.leftCols(qn).transpose() * MU;
+        U.noalias() -= Q.leftCols(qn) * C2;
+        MU = spmm(U);
+        C.noalias() += C2 * R;
       }
-      // Polish: one more block step from the wanted Ritz vectors, B = [X, A X], and the
-      // Rayleigh–Ritz step of A on span(B) (A B = [A X, A² X] needs one solve of `want`
-      // right-hand sides). Every vector gains one inverse iteration, which lowers the residual of
-      // K φ = λ M φ well below what the operator criterion guarantees.
-      Mat B(n, 2 * want), AB(n, 2 * want);
-      B << X.leftCols(want), AX.leftCols(want);
-      Mat MAX = spmm(AX.leftCols(want));
-      AB << AX.leftCols(want), solve(MAX);
-      Mat MB = spmm(B);
-      Mat G = B.transpose() * MB;
-      G = 0.5 * (G + G.transpose());
-      Eigen::SelfAdjointEigenSolver<Mat> eg(G);
-      std::vector<long> good;
-      for (long i = 0; i < G.rows(); ++i)
-        if (eg.eigenvalues()[i] > 1e-14 * eg.eigenvalues().maxCoeff()) good.push_back(i);
-      Mat T(G.rows(), long(good.size()));
-      for (size_t i = 0; i < good.size(); ++i)
-        T.col(long(i)) = eg.eigenvectors().col(good[i]) / std::sqrt(eg.eigenvalues()[good[i]]);
-      Mat Hp = (MB * T).transpose() * (AB * T);
-      Hp = 0.5 * (Hp + Hp.transpose());
-      Eigen::SelfAdjointEigenSolver<Mat> ep(Hp);
-      long t = std::min<long>(want, Hp.rows());
-      r.theta = ep.eigenvalues().reverse().head(t);
-      Mat Yp = ep.eigenvectors().rowwise().reverse().leftCols(t);
-      r.vectors = B * (T * Yp);
-      Mat Rp = AB * (T * Yp) - r.vectors * r.theta.asDiagonal();
-      r.residuals.resize(t);
-      for (long i = 0; i < t; ++i) r.residuals[i] = Rp.col(i).norm() / (std::abs(r.theta[i]) * r.vectors.col(i).norm());
-      break;
+      // U was M-normalized: a direction the second pass shrinks below 1e-3 was mostly round-off
+      // along Q, and is dropped.
+      Mat R2 = orthonormalize_within(U, MU, 1e-6);
+      R = R2 * R;
+      ++r.second_passes;
     }
-    // Thick restart: keep the best kk Ritz vectors, expand with the residual block of the
-    // wanted pairs that converge slowest.
-    std::vector<long> order(static_cast<size_t>(want));
-    for (long i = 0; i < want; ++i) order[size_t(i)] = i;
-    std::sort(order.begin(), order.end(), [&](long a, long c) { return res[a] > res[c]; });
-    long nb = std::min<long>(b, want);
-    V.resize(n, nb);
-    for (long i = 0; i < nb; ++i) V.col(i) = R.col(order[size_t(i)]);
-    Mat MX = MQ.leftCols(k) * Y.leftCols(kk);
-    Q.leftCols(kk) = X;
-    W.leftCols(kk) = AX;
-    MQ.leftCols(kk) = MX;
-    q = kk;
+    const long k = U.cols();
+    if (qn + k > cap) throw std::logic_error("block_krylov_eigen: basis overflow");
+    Q.middleCols(qn, k) = U;
+    MB = std::move(MU);
+    t_basis += since(t0) - (t_multiply - t_multiply0);
+    return k;
+  };
+
+  // Start: random vectors filtered once through A, so that the basis lies in the range of A
+  // (directions without mass, on which A vanishes, drop out). With f = start_factor · b of them,
+  // the best b of span(U = A V) start the recurrence: the Rayleigh–Ritz step of the pencil
+  // (K − σM, M) on span(U) is free, since (K − σM) U = M V, so Uᵀ(K − σM)U = Uᵀ(M V).
+  {
+    const long f = std::min<long>(std::max<long>(1, o.start_factor) * b, cap);
+    std::mt19937_64 rng(o.seed);
+    std::normal_distribution<double> normal;
+    Mat V(n, f);
+    for (long i = 0; i < V.size(); ++i) V.data()[i] = normal(rng);
+    Mat MV = spmm(V);
+    Mat U = solve(MV);
+    if (f > b) {
+      auto t0 = Clock::now();
+      Mat MU = spmm(U);
+      Mat GK = U.transpose() * MV, GM = U.transpose() * MU;
+      GK = 0.5 * (GK + GK.transpose());
+      GM = 0.5 * (GM + GM.transpose());
+      // Pencil in the M-orthonormal basis of span(U) (drops what has no mass).
+      Mat W = U, MW = MU;
+      Mat R = orthonormalize_within(W, MW, 1e-2 * eps * GM.diagonal().maxCoeff());
+      // U = W R, so Uᵀ(K − σM)U = Rᵀ (Wᵀ(K − σM)W) R; solve for Wᵀ(K − σM)W by least squares.
+      Mat Rp = R.completeOrthogonalDecomposition().pseudoInverse();
+      Mat Kw = Rp.transpose() * GK * Rp;
+      Kw = 0.5 * (Kw + Kw.transpose());
+      Eigen::SelfAdjointEigenSolver<Mat> es(Kw);
+      const long k = std::min<long>(b, Kw.rows());
+      U = W * es.eigenvectors().leftCols(k);  // smallest λ − σ first
+      t_basis += since(t0);
+    }
+    Mat C, R;
+    qn = extend(std::move(U), C, R, 0.0);
   }
+
+  Vec theta;
+  Mat S, Rb;  // Ritz vectors of H (q × q), residual coefficients H_{q:qn, 0:q} S
+  long want = 0;
+  for (;;) {
+    const long bc = qn - q;  // the newest block
+    if (bc > 0) {
+      // One block Lanczos step: U = A Q_blk minus the recurrence terms Q_prev H_{blk,prev}ᵀ and
+      // Q_blk (Q_blkᵀ M U), then the full reorthogonalization in extend().
+      Mat U = solve(MB);
+      ++r.steps;
+      auto t0 = Clock::now();
+      Mat C0 = Mat::Zero(qn, bc);
+      if (q > p0) {
+        C0.middleRows(p0, q - p0) = H.block(q, p0, bc, q - p0).transpose();
+        U.noalias() -= Q.middleCols(p0, q - p0) * C0.middleRows(p0, q - p0);
+      }
+      Mat Ablk = MB.transpose() * U;
+      U.noalias() -= Q.middleCols(q, bc) * Ablk;
+      C0.middleRows(q, bc) = Ablk;
+      const double scale2 = C0.colwise().squaredNorm().maxCoeff();
+      t_basis += since(t0);
+      Mat C, R;
+      long k = extend(std::move(U), C, R, scale2);
+      H.block(0, q, qn, bc) = C0 + C;
+      H.block(qn, q, k, bc) = R;
+      p0 = q;
+      q = qn;
+      qn += k;
+    }
+    // Rayleigh–Ritz on the symmetrized H_{0:q, 0:q}.
+    auto t_ritz0 = Clock::now();
+    Mat T = H.topLeftCorner(q, q);
+    T = 0.5 * (T + T.transpose());
+    Eigen::SelfAdjointEigenSolver<Mat> es(T);
+    theta = es.eigenvalues().reverse();  // descending
+    S = es.eigenvectors().rowwise().reverse();
+    Rb = H.block(q, 0, qn - q, q) * S;
+    want = std::min(nev, q);
+    r.residuals.resize(want);
+    for (long i = 0; i < want; ++i) {
+      double d = std::abs(theta[i]);
+      r.residuals[i] = d > 0 ? Rb.col(i).norm() / d : std::numeric_limits<double>::infinity();
+    }
+    t_ritz += since(t_ritz0);
+    const long good = (r.residuals.array() <= o.tolerance).count();
+    const double worst = want ? r.residuals.maxCoeff() : 0.0;
+    if (o.progress) o.progress(r.steps, int(good), worst);
+    const bool exhausted = qn == q;  // no new direction: span(Q) is invariant under A
+    r.converged = (want == nev && good == want) || (exhausted && good == want);
+    if (r.converged || exhausted) break;
+    const long next = qn - q;
+    if (qn + next <= cap) continue;
+    if (r.restarts >= o.max_restarts) break;
+    // Thick restart (Krylov–Schur form): keep the kk best Ritz vectors X = Q S_kk, for which
+    // A X = X Θ + Q_new Rb_kk, and go on from the newest block Q_new (its M Q_new stays in MB).
+    auto t_restart0 = Clock::now();
+    const long kk =
+        std::min<long>({q, std::max<long>(nev + (b + 1) / 2, (cap - next) / 2), cap - 2 * next});
+    if (kk < nev) break;  // no room to keep the wanted pairs (only for tiny models): not converged
+    Mat X = Q.leftCols(q) * S.leftCols(kk);
+    Mat Qnew = Q.middleCols(q, next);
+    Q.leftCols(kk) = X;
+    Q.middleCols(kk, next) = Qnew;
+    H.setZero();
+    H.topLeftCorner(kk, kk).diagonal() = theta.head(kk);
+    H.block(kk, 0, next, kk) = Rb.leftCols(kk);
+    p0 = 0;
+    q = kk;
+    qn = kk + next;
+    ++r.restarts;
+    t_basis += since(t_restart0);
+  }
+
+  auto t_vectors0 = Clock::now();
+  r.theta = theta.head(want);
+  r.vectors = Q.leftCols(q) * S.leftCols(want);
+  if (o.polish && qn > q) {
+    // x ← A x / θ = x + Q_new Rb / θ; ‖x‖²_M becomes 1 + ‖Rb‖²/θ² (Q_new ⟂_M Q).
+    Mat P = Rb.leftCols(want) * r.theta.cwiseInverse().asDiagonal();
+    r.vectors.noalias() += Q.middleCols(q, qn - q) * P;
+    for (long i = 0; i < want; ++i) r.vectors.col(i) /= std::sqrt(1 + P.col(i).squaredNorm());
+  }
+  t_basis += since(t_vectors0);
   r.solve_seconds = t_solves.count();
+  r.multiply_seconds = t_multiply;
+  r.basis_seconds = t_basis;
+  r.ritz_seconds = t_ritz;
   return r;
 }
 

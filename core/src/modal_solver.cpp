@@ -16,6 +16,8 @@ namespace flexrom::core {
 std::string ModalOptions::validate() const {
   if (n_modes < 1) return "n_modes must be at least 1";
   if (ncv != 0 && ncv <= n_modes) return "ncv must exceed n_modes";
+  if (block_size < 0 || basis_size < 0) return "block_size and basis_size must not be negative";
+  if (basis_size > 0 && block_size > 0 && basis_size < 2 * block_size) return "basis_size must be at least 2 blocks";
   if (!(tolerance > 0 && tolerance < 1)) return "tolerance must lie in (0, 1)";
   return {};
 }
@@ -98,7 +100,7 @@ void dense_modes(const SparseMatrix& K, const SparseMatrix& M, long wanted, Moda
 
 void block_modes(const Factorization& factor, const SparseMatrix& M, long nev, const ModalOptions& o,
                  ModalSummary& s, Modes& modes) {
-  s.method = "block Krylov";
+  s.method = "block Lanczos";
   BlockKrylovOptions bo;
   bo.n_eigen = int(nev);
   bo.block_size = o.block_size;
@@ -106,13 +108,17 @@ void block_modes(const Factorization& factor, const SparseMatrix& M, long nev, c
   bo.progress = o.progress;
   bo.tolerance = o.tolerance;  // on the operator residual: see block_krylov.cpp
   BlockKrylovResult br = block_krylov_eigen(factor, M, bo);
-  s.iterations = br.restarts;
+  s.iterations = br.steps;
   s.operator_solves = br.vector_solves;
   s.block_solves = br.block_solves;
   s.operator_seconds = br.solve_seconds;
+  s.multiply_seconds = br.multiply_seconds;
+  s.basis_seconds = br.basis_seconds + br.ritz_seconds;
+  s.block_size = br.block_size;
+  s.second_passes = br.second_passes;
   if (!br.converged)
-    s.message = fmt::format("block Krylov did not converge in {} restarts (largest residual {:.2e})", br.restarts,
-                            br.residuals.size() ? br.residuals.maxCoeff() : 0.0);
+    s.message = fmt::format("block Lanczos did not converge in {} steps and {} restarts (largest residual {:.2e})",
+                            br.steps, br.restarts, br.residuals.size() ? br.residuals.maxCoeff() : 0.0);
   modes.eigenvalues = (s.shift + br.theta.array().inverse()).matrix();
   modes.shapes = br.vectors;
 }
@@ -181,8 +187,10 @@ ModalSummary ModalSolver::solve(const SparseMatrix& K, const SparseMatrix& M, Mo
   select_modes(modes, idx);
   modes.frequencies_hz = modes.eigenvalues.unaryExpr(hz);
   // Residuals (block_krylov.h: eigen_residuals) and M-orthonormality.
+  auto t_check = std::chrono::steady_clock::now();
   modes.residuals = eigen_residuals(K, M, modes.shapes, modes.eigenvalues, s.shift);
-  Eigen::MatrixXd G = modes.shapes.transpose() * (M.selfadjointView<Eigen::Lower>() * modes.shapes);
+  Eigen::MatrixXd G = modes.shapes.transpose() * SymmetricProduct(M)(modes.shapes);
+  s.check_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_check).count();
   s.max_residual = modes.size() ? modes.residuals.maxCoeff() : 0;
   s.max_orthogonality_error =
       modes.size() ? (G - Eigen::MatrixXd::Identity(G.rows(), G.cols())).cwiseAbs().maxCoeff() : 0;

@@ -2,7 +2,8 @@
 // so that other eigensolvers can be timed on exactly the same K and M.
 //
 //   flexrom_bench_modes DECK.bdf [--h5 OUT.h5] [--modes N] [--ncv N] [--tol T]
-//                       [--method default|lanczos|block] [--block-size B]
+//                       [--method default|lanczos|block] [--block-size B] [--basis-size M]
+//                       [--shift S] [--progress] [--lower-bound]
 //
 // Steps, each timed on a steady clock:
 //   read      read_model (lexing, cross-references)            - reported, not compared
@@ -10,6 +11,10 @@
 //   modes     ModalSolver with default options (N modes: EIGRL ND unless --modes),
 //             split into the CHOLMOD factorization of K − σM and the Lanczos part
 //   export    the a-set K and M (full symmetric storage, CSC) to HDF5   - not timed in the table
+//   lower bound (--lower-bound, after the timed part): K − σM factorized again, and as many random
+//             right-hand sides as the eigensolver solved (operator_solves), solved in blocks of up
+//             to 64 columns: lower_bound_seconds = factor_seconds + that solve time, the cost of
+//             "one factorization plus the solves it needs, done as wide blocks" (tools/bench/README.md)
 // stdout: one JSON object (shift, times, operator solves, frequencies, peak RSS).
 // --method and the block fields of the summary are used when the core has them (ModalOptions::
 // Method, ModalSummary::method/block_solves/operator_seconds); older cores run their only
@@ -28,6 +33,7 @@
 
 #include "flexrom/core/analysis.h"
 #include "flexrom/core/bdf_reader.h"
+#include "flexrom/core/factorization.h"
 #include "flexrom/core/hdf5_io.h"
 #include "flexrom/core/modal_solver.h"
 #include "flexrom/core/structural_matrices.h"
@@ -113,6 +119,20 @@ double operator_seconds(const S& s) {
   if constexpr (requires { s.operator_seconds; }) return s.operator_seconds;
   else return -1;  // not measured by this core
 }
+// Seconds of a block-solver phase (multiply_seconds, basis_seconds, check_seconds), -1 when absent.
+#define FLEXROM_OPTIONAL_FIELD(name, fallback)                       \
+  template <class S>                                                 \
+  auto name(const S& s) {                                            \
+    if constexpr (requires { s.name; }) return s.name;               \
+    else return decltype(fallback)(fallback);                        \
+  }
+FLEXROM_OPTIONAL_FIELD(multiply_seconds, -1.0)
+FLEXROM_OPTIONAL_FIELD(basis_seconds, -1.0)
+FLEXROM_OPTIONAL_FIELD(check_seconds, -1.0)
+FLEXROM_OPTIONAL_FIELD(block_size, 0L)
+FLEXROM_OPTIONAL_FIELD(second_passes, 0L)
+#undef FLEXROM_OPTIONAL_FIELD
+
 // Returns false when the core cannot run the requested method.
 template <class O>
 bool set_method(O& o, const std::string& m, int block_size) {
@@ -133,7 +153,9 @@ bool set_method(O& o, const std::string& m, int block_size) {
 
 [[noreturn]] void usage(const char* argv0) {
   fmt::print(stderr, "usage: {} DECK.bdf [--h5 OUT.h5] [--modes N] [--ncv N] [--tol T] "
-                     "[--method default|lanczos|block] [--block-size B]\n", argv0);
+                     "[--method default|lanczos|block] [--block-size B] [--basis-size M] [--shift S] [--progress] "
+                     "[--lower-bound]\n",
+             argv0);
   std::exit(2);
 }
 
@@ -142,8 +164,9 @@ bool set_method(O& o, const std::string& m, int block_size) {
 int main(int argc, char** argv) {
   std::string deck, h5_path;
   std::optional<int> n_modes;
-  int ncv = 0, block_size = 0;
-  std::optional<double> tol;
+  int ncv = 0, block_size = 0, basis_size = 0;
+  bool progress = false, lower_bound = false;
+  std::optional<double> tol, shift;
   std::string method = "default";
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -157,6 +180,10 @@ int main(int argc, char** argv) {
     else if (a == "--tol") tol = std::stod(next());
     else if (a == "--method") method = next();
     else if (a == "--block-size") block_size = std::stoi(next());
+    else if (a == "--basis-size") basis_size = std::stoi(next());
+    else if (a == "--shift") shift = std::stod(next());
+    else if (a == "--progress") progress = true;
+    else if (a == "--lower-bound") lower_bound = true;
     else if (a == "-h" || a == "--help") usage(argv[0]);
     else if (!a.empty() && a[0] == '-') usage(argv[0]);
     else if (deck.empty()) deck = a;
@@ -192,6 +219,13 @@ int main(int argc, char** argv) {
     if (n_modes) mo.n_modes = *n_modes;
     if (ncv) mo.ncv = ncv;
     if (tol) mo.tolerance = *tol;
+    if (shift) mo.shift = *shift;
+    if constexpr (requires { mo.basis_size; }) if (basis_size) mo.basis_size = basis_size;
+    if (progress)
+      mo.progress = [t_start = std::chrono::steady_clock::now()](int step, int converged, double worst) {
+        fmt::print(stderr, "  step {:3d}: {:4d} converged, worst residual {:.2e} ({:.2f} s)\n", step, converged, worst,
+                   seconds_since(t_start));
+      };
     if (!set_method(mo, method, block_size)) {
       fmt::print(stderr, "flexrom_bench_modes: this core has no modal method '{}'\n", method);
       return 3;
@@ -206,6 +240,27 @@ int main(int argc, char** argv) {
     double other_cpu = std::max(0.0, machine_busy_seconds() - busy0 - own_cpu);
     double rss_solved = peak_rss_mb();
     if (!s.converged) fmt::print(stderr, "flexrom_bench_modes: modal solve: {}\n", s.message);
+
+    // Lower bound: the factorization plus the same number of right-hand sides in wide blocks.
+    double t_wide = -1, t_refactor = -1;
+    long wide_block = 0;
+    if (lower_bound && s.converged && s.operator_solves > 0) {
+      fc::Factorization f;
+      auto t1 = std::chrono::steady_clock::now();
+      fc::FactorizationSummary fs = f.factorize(fc::SparseMatrix(r.K - s.shift * r.M), mo.factorization);
+      t_refactor = seconds_since(t1);
+      if (fs.ok) {
+        wide_block = std::min<long>(64, s.operator_solves);
+        Eigen::MatrixXd B = Eigen::MatrixXd::Random(r.K.rows(), wide_block), X(r.K.rows(), wide_block);
+        t_wide = 0;
+        for (long done = 0; done < s.operator_solves; done += wide_block) {
+          long c = std::min<long>(wide_block, s.operator_solves - done);
+          t1 = std::chrono::steady_clock::now();
+          f.solve_inplace(B.data(), X.data(), c);
+          t_wide += seconds_since(t1);
+        }
+      }
+    }
 
     double t_export = 0;
     if (!h5_path.empty()) {
@@ -242,6 +297,15 @@ int main(int argc, char** argv) {
     out += fmt::format("  \"iterations\": {},\n  \"operator_solves\": {},\n", s.iterations, s.operator_solves);
     out += fmt::format("  \"block_solves\": {},\n  \"operator_seconds\": {:.6f},\n", block_solves(s),
                        operator_seconds(s));
+    out += fmt::format("  \"block_size\": {},\n  \"multiply_seconds\": {:.6f},\n", ::block_size(s),
+                       multiply_seconds(s));
+    out += fmt::format("  \"second_passes\": {},\n", ::second_passes(s));
+    out += fmt::format("  \"basis_seconds\": {:.6f},\n  \"check_seconds\": {:.6f},\n", basis_seconds(s),
+                       check_seconds(s));
+    out += fmt::format("  \"lower_bound_block\": {},\n  \"lower_bound_solve_seconds\": {:.6f},\n", wide_block,
+                       t_wide);
+    out += fmt::format("  \"lower_bound_seconds\": {:.6f},\n  \"lower_bound_refactor_seconds\": {:.6f},\n",
+                       t_wide >= 0 ? s.factor_seconds + t_wide : -1.0, t_refactor);
     out += fmt::format("  \"max_residual\": {:.3e},\n  \"max_orthogonality_error\": {:.3e},\n", s.max_residual,
                        s.max_orthogonality_error);
     out += fmt::format("  \"own_cpu_seconds\": {:.2f},\n  \"other_processes_cpu_seconds\": {:.2f},\n", own_cpu,

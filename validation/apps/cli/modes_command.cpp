@@ -35,7 +35,7 @@ struct ModesResult {
 };
 
 void progress_line(int restart, int converged, double worst) {
-  fmt::print(stderr, "\r  block Krylov: restart {:3d}, {:4d} modes converged, worst residual {:.1e} ", restart,
+  fmt::print(stderr, "\r  block Lanczos: step {:3d}, {:4d} modes converged, worst residual {:.1e} ", restart,
              converged, worst);
 }
 

@@ -1,16 +1,31 @@
 #pragma once
-// Block shift-invert Krylov eigensolver for K φ = λ M φ (the default of core::ModalSolver).
+// Block shift-invert Lanczos eigensolver for K φ = λ M φ (the default of core::ModalSolver;
+// METHODS.md §1). Grimes, Lewis, Simon (1994), "A shifted block Lanczos algorithm for solving
+// sparse symmetric generalized eigenproblems", SIAM J. Matrix Anal. Appl. 15(1):228–272, with
+// full M-reorthogonalization and, when the basis is full, a thick restart in Krylov–Schur form
+// (Stewart 2001; Wu & Simon 2000 for the symmetric case, Zhou & Saad 2008 for blocks).
 //
-// The operator A = (K − σM)⁻¹ M is self-adjoint in the M inner product; its largest
-// eigenvalues θ = 1/(λ − σ) are the wanted lowest λ. A block Krylov basis
-// Q = [V₀, A V₀, A² V₀, ...] is built b vectors at a time (one multi-right-hand-side CHOLMOD
-// solve per block, BLAS-3 in the supernodal factor), kept M-orthonormal by block Gram–Schmidt
-// with re-orthogonalization; the Rayleigh–Ritz step solves the small projected problem
-// H = (MQ)ᵀ(AQ). Unconverged runs restart from the best Ritz vectors (thick restart), expanding
-// with the residual block. Block solves, not single-vector ones, dominate on large models:
-// CHOLMOD solves b right-hand sides at once at a fraction of b single solves' cost.
+// The operator A = (K − σM)⁻¹ M is self-adjoint in the M inner product; its largest eigenvalues
+// θ = 1/(λ − σ) are the wanted lowest λ. One step solves one block of b right-hand sides with
+// the CHOLMOD factor (BLAS-3 in the supernodes) and extends an M-orthonormal basis
+// Q = [Q₁ Q₂ … Q_j]: the block Lanczos relation
+//     A Q_{1..j} = Q_{1..j} T_j + Q_{j+1} B_j E_jᵀ,   T_j = Qᵀ M A Q (block tridiagonal),
+// holds with every new block M-orthogonalized against all of Q (two block classical Gram–Schmidt
+// passes). The Ritz pairs (θ, x = Q s) of T_j have the operator residual
+//     ‖A x − θ x‖_M = ‖B_j s_j‖   (s_j: the last block of s),
+// which costs nothing to evaluate, so the method stops at the first step where the n_eigen
+// largest θ all meet the tolerance. With the block as wide as the number of wanted modes plus a
+// few, 20 modes take a handful of block solves: the first filters a random block into the range
+// of A (massless DOFs drop out), every further one is one Lanczos step.
+// Returned vectors are purified, x ← A x / θ = x + Q_{j+1} B_j s_j / θ, from quantities already at
+// hand (one inverse-iteration step without a solve): the residual of K φ = λ M φ drops from
+// ‖(K − σM) r‖/θ to ‖M r‖/θ² (r = A x − θ x).
+// Each step: one block solve, two or three products with M, one block classical Gram–Schmidt
+// pass against all of Q after the recurrence terms (a second one when the first cancelled).
+// Memory: Q, n × (basis + b) doubles, and a few n × b work blocks.
 #include <Eigen/Dense>
 #include <functional>
+#include <string>
 
 #include "flexrom/core/factorization.h"
 #include "flexrom/core/structural_matrices.h"
@@ -19,24 +34,47 @@ namespace flexrom::core {
 
 struct BlockKrylovOptions {
   int n_eigen = 10;
-  int block_size = 0;   // 0: n_eigen / 4 clamped to [4, 12]
-  int basis_size = 0;   // 0: max(4 n_eigen, 3 n_eigen + 2 b), rounded to whole blocks
+  int block_size = 0;   // 0: n_eigen + max(4, n_eigen / 5), at most 48 (see block_krylov.cpp)
+  int basis_size = 0;   // 0: max(10 b, 2 n_eigen + 2 b), rounded up to whole blocks
   int max_restarts = 50;
-  double tolerance = 1e-12;  // ‖A x − θ x‖ / ‖θ x‖ of every wanted pair
+  double tolerance = 1e-12;  // ‖A x − θ x‖_M / |θ| of every wanted pair (x M-normalized)
   unsigned seed = 12345;
-  bool polish = true;   // a final block step from the Ritz vectors (one more solve)
-  // Called after every Rayleigh–Ritz step: (restart, converged wanted pairs, worst residual).
+  // The start block is the best b of start_factor · b filtered random vectors (Rayleigh–Ritz on
+  // their span, free). 2 or 3 lowered the final residual about 5× on a 50k-DOF plate grillage,
+  // less than one step gains, for a wider first solve: default 1.
+  int start_factor = 1;
+  bool polish = true;   // purify the returned vectors with the last Lanczos block (no extra solve)
+  // Called after every block step: (step, converged wanted pairs, worst residual).
   std::function<void(int, int, double)> progress;
+  std::string validate() const;
 };
 
 struct BlockKrylovResult {
   bool converged = false;
   Eigen::VectorXd theta;     // descending
   Eigen::MatrixXd vectors;   // M-orthonormal Ritz vectors
-  Eigen::VectorXd residuals;
-  int restarts = 0;
+  Eigen::VectorXd residuals; // operator residual estimates ‖A x − θ x‖_M / |θ|
+  int restarts = 0;          // thick restarts
+  int steps = 0;             // block Lanczos steps (block solves after the filtering one)
+  int second_passes = 0;     // steps that needed a second Gram–Schmidt pass
   long block_solves = 0, vector_solves = 0;
-  double solve_seconds = 0;
+  double solve_seconds = 0;  // inside the block solves
+  double multiply_seconds = 0;  // products with M
+  double basis_seconds = 0;     // Gram–Schmidt, normalization, restarts, Ritz vectors (dense BLAS-3)
+  double ritz_seconds = 0;      // the small projected eigenproblems
+  long block_size = 0, basis_size = 0;  // as used
+};
+
+// Y = A X for a symmetric sparse A in full or lower-triangle storage (the matrix its lower
+// triangle defines), reading A once for all columns of X, on up to 4 threads.
+class SymmetricProduct {
+ public:
+  explicit SymmetricProduct(const SparseMatrix& A);
+  Eigen::MatrixXd operator()(const Eigen::MatrixXd& X) const;
+
+ private:
+  const SparseMatrix* A_;
+  SparseMatrix full_;  // used when A holds only its lower triangle
 };
 
 // Residuals of eigenpairs (columns of X, mass-normalized) on the true problem:
@@ -46,7 +84,8 @@ struct BlockKrylovResult {
 Eigen::VectorXd eigen_residuals(const SparseMatrix& K, const SparseMatrix& M, const Eigen::MatrixXd& X,
                                 const Eigen::VectorXd& lambda, double sigma);
 
-// `shifted` factorizes K − σM. The result holds n_eigen pairs when converged.
+// `shifted` factorizes K − σM. The result holds n_eigen pairs when converged (fewer when the
+// Krylov space of the start block is exhausted first: converged stays true if all it holds do).
 BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseMatrix& M,
                                      const BlockKrylovOptions& options);
 

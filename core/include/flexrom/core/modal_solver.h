@@ -1,6 +1,7 @@
 #pragma once
-// core::ModalSolver: the lowest modes of K φ = λ M φ by shift-invert Lanczos (Spectra) on one
-// CHOLMOD factorization of K − σM (METHODS.md §1). A negative shift makes K − σM positive
+// core::ModalSolver: the lowest modes of K φ = λ M φ by block shift-invert Lanczos (block_krylov.h;
+// Spectra's single-vector Lanczos on request) on one CHOLMOD factorization of K − σM
+// (METHODS.md §1). A negative shift makes K − σM positive
 // definite for free-free models; modes come out mass-normalized (φᵀ M φ = 1).
 #include <Eigen/Dense>
 #include <functional>
@@ -14,21 +15,21 @@ namespace flexrom::core {
 
 struct ModalOptions {
   enum class Method {
-    BlockKrylov,  // block shift-invert Krylov, multi-RHS solves (block_krylov.h); the default
+    BlockKrylov,  // block shift-invert Lanczos, multi-RHS solves (block_krylov.h); the default
     Lanczos,      // Spectra's shift-invert Lanczos, one solve per step
     Dense         // dense generalized eigensolver (small models and tests)
   };
   Method method = Method::BlockKrylov;
   int n_modes = 10;                // number of lowest modes
-  int block_size = 0;              // BlockKrylov: 0 = automatic
-  int basis_size = 0;              // BlockKrylov: 0 = automatic
+  int block_size = 0;              // BlockKrylov: 0 = automatic (n_modes + max(4, n_modes/5), at most 48)
+  int basis_size = 0;              // BlockKrylov: 0 = automatic (max(10 blocks, 2 n_modes + 2 blocks))
   std::optional<double> shift;     // σ (rad²/s²); default: −1e-8 × median(K_ii / M_ii)
   int ncv = 0;                     // Lanczos basis size; 0: max(2n + 1, n + 20)
   int max_restarts = 1000;
-  double tolerance = 1e-10;        // Spectra's relative eigenvalue tolerance
+  double tolerance = 1e-10;        // BlockKrylov: ‖A x − θ x‖_M / θ; Lanczos: Spectra's relative tolerance
   std::optional<double> f_min_hz, f_max_hz;  // EIGRL V1, V2: keep modes in range
   FactorizationOptions factorization;
-  // Progress of the block solver: (restart, converged modes, worst residual); empty = quiet.
+  // Progress of the block solver: (block step, converged modes, worst residual); empty = quiet.
   std::function<void(int, int, double)> progress;
   std::string validate() const;
 };
@@ -46,11 +47,16 @@ struct ModalSummary {
   std::string message;               // why not, in words
   double shift = 0;
   long n_requested = 0, n_converged = 0;
-  long iterations = 0, operator_solves = 0;  // restarts; right-hand sides solved
+  long iterations = 0, operator_solves = 0;  // block steps (Lanczos: restarts); right-hand sides solved
   long block_solves = 0;                     // solve calls (each a block of right-hand sides)
+  long block_size = 0;                       // BlockKrylov: right-hand sides per block
+  long second_passes = 0;                    // BlockKrylov: steps that reorthogonalized twice
   std::string method;
   double factor_seconds = 0;   // factorization of K − σM
   double operator_seconds = 0; // inside the (block) solves with the factor
+  double multiply_seconds = 0; // BlockKrylov: products with M
+  double basis_seconds = 0;    // BlockKrylov: dense basis work (Gram–Schmidt, Rayleigh–Ritz, Ritz vectors)
+  double check_seconds = 0;    // residuals and M-orthonormality of the result
   double solve_seconds = 0;    // everything after the factorization
   double total_seconds = 0;
   long failed_dof = -1;              // a-set index of a non-positive pivot

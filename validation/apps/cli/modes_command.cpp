@@ -82,7 +82,7 @@ int report_modes(const Common& c, const ModesResult& r) {
     return 0;
   }
   say(c, fmt::format("{}: {}\n", r.source, r.constraints));
-  say(c, fmt::format("{} modes by {} (shift {:.4g}, {} restarts, {} right-hand sides in {} block solves; "
+  say(c, fmt::format("{} modes by {} (shift {:.4g}, {} steps, {} right-hand sides in {} block solves; "
                      "factorization {:.3f} s, solves {:.3f} s, rest {:.3f} s)\n", modes.size(), s.method,
                      s.shift, s.iterations, s.operator_solves, s.block_solves,
                      s.factor_seconds, s.operator_seconds,

@@ -37,7 +37,8 @@ struct InteriorModes {
   std::string message;
 };
 
-InteriorModes interior_modes(const Partition& p, const core::Factorization& factor, long nev, double tolerance) {
+InteriorModes interior_modes(const Partition& p, const core::Factorization& factor, long nev, double tolerance,
+                             int block_size) {
   InteriorModes out;
   const long ni = p.n_interior();
   nev = std::min(nev, ni);
@@ -57,6 +58,10 @@ InteriorModes interior_modes(const Partition& p, const core::Factorization& fact
   core::BlockKrylovOptions bo;
   bo.n_eigen = int(nev);
   bo.tolerance = tolerance;
+  // Block size: measured on the 200k-DOF grillage panel of tools/bench (50 modes): b = 8, 12, 16,
+  // 32, 48 took 5.03, 5.05, 5.58, 7.32, 10.26 s (208 to 480 right-hand sides): for many modes of
+  // a component, narrow blocks and more steps beat the core's wide default. nev/4 in [8, 48].
+  bo.block_size = block_size > 0 ? block_size : int(std::clamp<long>(nev / 4, 8, 48));
   core::BlockKrylovResult br = core::block_krylov_eigen(factor, p.M_ii, bo);
   out.operator_solves = br.vector_solves;
   out.block_solves = br.block_solves;
@@ -121,6 +126,7 @@ std::string CraigBamptonOptions::validate() const {
   if (f_cut_hz && !(*f_cut_hz > 0)) return "the cut-off frequency must be positive";
   if (!(resvec_drop > 0 && resvec_drop < 1)) return "resvec_drop must lie in (0, 1)";
   if (!(tolerance > 0 && tolerance < 1)) return "tolerance must lie in (0, 1)";
+  if (block_size < 0) return "the block size must not be negative";
   if (first_spoint < 1) return "the first SPOINT id must be positive";
   return {};
 }
@@ -210,7 +216,7 @@ ReducedModel craig_bampton(const Component& c, const CraigBamptonOptions& o, Cra
     double lambda_cut = std::pow(2 * std::numbers::pi * *o.f_cut_hz, 2);
     for (long nev = std::max<long>(o.n_modes, 10);; nev *= 2) {
       step(fmt::format("fixed-interface modes below {:g} Hz ({} requested)", *o.f_cut_hz, nev));
-      modes = interior_modes(p, factor, nev, o.tolerance);
+      modes = interior_modes(p, factor, nev, o.tolerance, o.block_size);
       if (!modes.message.empty() || modes.lambda.size() < nev || modes.lambda.maxCoeff() > lambda_cut) break;
     }
     long keep = 0;
@@ -220,7 +226,7 @@ ReducedModel craig_bampton(const Component& c, const CraigBamptonOptions& o, Cra
   } else {
     // With n = 0 the lowest mode is still computed: it is the mechanism check below.
     step(fmt::format("{} fixed-interface modes", o.n_modes));
-    modes = interior_modes(p, factor, std::max(o.n_modes, 1), o.tolerance);
+    modes = interior_modes(p, factor, std::max(o.n_modes, 1), o.tolerance, o.block_size);
   }
   if (!modes.message.empty()) {
     s.message = modes.message;

@@ -30,6 +30,7 @@ struct CraigBamptonOptions {
   int first_spoint = 900001;          // id of the first modal coordinate
   double resvec_drop = 1e-10;         // residual vectors with relative mass norm below this: dependent
   double tolerance = 1e-10;           // eigen residual
+  int block_size = 0;                 // fixed-interface modes: right-hand sides per block (0: n/4 in [8, 48])
   core::FactorizationOptions factorization;
   std::function<void(const std::string&)> progress;  // one line per step; empty = quiet
   std::string validate() const;

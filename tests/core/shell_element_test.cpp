@@ -36,17 +36,8 @@ struct PatchMesh {
   std::vector<int> boundary, interior;
 };
 
-std::string id(int i) { return std::to_string(i); }
-
-// A free-field card of any length: eight data fields per line, then continuation lines.
-std::string long_card(const std::vector<std::string>& fields) {
-  std::string s = fields[0];
-  for (size_t i = 1; i < fields.size(); ++i) {
-    if (i > 1 && (i - 1) % 8 == 0) s += "\n";
-    s += "," + fields[i];
-  }
-  return s + "\n";
-}
+using test::id;
+using test::long_card;
 
 // The patch with CQUAD4, CTRIA3 (each quad split along its 1-3 diagonal), CQUAD8 or CTRIA6
 // (mid-side grids at the straight edges' mid-points, numbered from 101 on).

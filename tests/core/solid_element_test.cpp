@@ -20,16 +20,8 @@ using Eigen::Vector3d;
 
 namespace {
 
-std::string id(int i) { return std::to_string(i); }
-
-std::string long_card(const std::vector<std::string>& fields) {
-  std::string s = fields[0];
-  for (size_t i = 1; i < fields.size(); ++i) {
-    if (i > 1 && (i - 1) % 8 == 0) s += "\n";
-    s += "," + fields[i];
-  }
-  return s + "\n";
-}
+using test::id;
+using test::long_card;
 
 // A box [0, Lx] × [0, Ly] × [0, Lz] meshed nx × ny × nz with `type`: HEX8, HEX20, PENTA6,
 // TET4, TET10 (hexahedra split into 2 wedges or 6 tetrahedra). `move` displaces lattice points.

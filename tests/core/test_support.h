@@ -74,6 +74,18 @@ inline std::string card(std::initializer_list<std::string> fields) {
   return s + "\n";
 }
 
+inline std::string id(int i) { return std::to_string(i); }
+
+// A free-field card of any length: eight data fields per line, then continuation lines.
+inline std::string long_card(const std::vector<std::string>& fields) {
+  std::string s = fields[0];
+  for (size_t i = 1; i < fields.size(); ++i) {
+    if (i > 1 && (i - 1) % 8 == 0) s += "\n";
+    s += "," + fields[i];
+  }
+  return s + "\n";
+}
+
 inline std::string grid(int id, const Eigen::Vector3d& x, int cp = 0, int cd = 0,
                         const std::string& ps = "") {
   return card({"GRID", std::to_string(id), cp ? std::to_string(cp) : "", real(x[0]), real(x[1]),

@@ -29,6 +29,7 @@ struct ReduceArgs {
   std::optional<double> f_cut_hz;
   std::optional<int> spc;
   int first_spoint = 900001;
+  int block_size = 0;
   int check_grid = 0;
   int compare_modes = 10;
   bool no_check = false;
@@ -100,6 +101,7 @@ int run_reduce_cb(const Common& c, const ReduceArgs& args) {
   o.n_modes = args.n_modes;
   o.f_cut_hz = args.f_cut_hz;
   o.first_spoint = args.first_spoint;
+  o.block_size = args.block_size;
   std::vector<int> resvec_grids = args.resvec.empty() ? std::vector<int>{} : parse_id_list(args.resvec, "--resvec");
   if (!resvec_grids.empty()) o.resvec = rom::loadable_dofs(a, g, resvec_grids);
   std::set<int> outputs;
@@ -302,6 +304,8 @@ Command add_reduce_command(CLI::App& app) {
   cb->add_option("--spc", a->spc, "SPC set of the component (default: the deck's case control)");
   cb->add_option("--first-spoint", a->first_spoint, "id of the first modal coordinate (SPOINT), default 900001")
       ->check(CLI::PositiveNumber);
+  cb->add_option("--block-size", a->block_size, "right-hand sides per block solve for the modes (default n/4 in [8, 48])")
+      ->check(CLI::NonNegativeNumber);
   cb->add_option("--hold", a->hold, "boundary grids held in the static check, e.g. 1 (default: the whole boundary)");
   cb->add_option("--check-grid", a->check_grid, "grid loaded in the static check (default: farthest from the boundary)");
   cb->add_option("--compare-modes", a->compare_modes, "full-model modes compared with the reduced model (default 10)")

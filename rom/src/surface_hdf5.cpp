@@ -247,9 +247,10 @@ void SurfaceH5Writer::commit() {
 }
 
 void write_hdf5_series(const std::string& path, SurfaceSeries& series, SurfaceLayout layout,
-                       long block) {
+                       long block, const std::map<std::string, double>& numbers) {
   SurfaceH5Writer w(path, series.geometry(), series.times(), layout);
   for (const auto& [k, v] : series.attributes()) w.attribute(k, v);
+  for (const auto& [k, v] : numbers) w.attribute(k, v);
   Eigen::MatrixXd p;
   for (long s = 0; s < series.steps(); s += block) {
     long n = std::min(block, series.steps() - s);

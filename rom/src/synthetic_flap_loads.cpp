@@ -254,27 +254,19 @@ std::map<std::string, std::string> SyntheticFlapLoads::attributes() const {
 void write_synthetic_flap_loads(const std::string& path, const SyntheticFlapOptions& options,
                                 long block) {
   SyntheticFlapLoads gen(options);
-  SurfaceH5Writer w(path, gen.geometry(), gen.times(), SurfaceLayout::Pressure);
-  for (const auto& [k, v] : gen.attributes()) w.attribute(k, v);
   const auto& o = options;
-  w.attribute("speed", o.speed);
-  w.attribute("density", o.density);
-  w.attribute("dynamic_pressure", gen.dynamic_pressure());
-  w.attribute("reference_area", gen.reference_area());
-  w.attribute("cl", o.cl);
-  w.attribute("cd", o.cd);
-  w.attribute("cl_amplitude", o.cl_amplitude);
-  w.attribute("cd_amplitude", o.cd_amplitude);
-  w.attribute("peak_hz", o.peak_hz);
-  w.attribute("bandwidth_hz", o.bandwidth_hz);
-  w.attribute("seed", double(o.seed));
-  Eigen::MatrixXd p;
-  for (long s = 0; s < gen.steps(); s += block) {
-    long n = std::min(block, gen.steps() - s);
-    gen.read(s, n, p);
-    w.write(s, p);
-  }
-  w.commit();
+  write_hdf5_series(path, gen, SurfaceLayout::Pressure, block,
+                    {{"speed", o.speed},
+                     {"density", o.density},
+                     {"dynamic_pressure", gen.dynamic_pressure()},
+                     {"reference_area", gen.reference_area()},
+                     {"cl", o.cl},
+                     {"cd", o.cd},
+                     {"cl_amplitude", o.cl_amplitude},
+                     {"cd_amplitude", o.cd_amplitude},
+                     {"peak_hz", o.peak_hz},
+                     {"bandwidth_hz", o.bandwidth_hz},
+                     {"seed", double(o.seed)}});
 }
 
 }  // namespace flexrom::rom

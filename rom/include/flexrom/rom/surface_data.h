@@ -131,8 +131,10 @@ class SurfaceH5Writer {
   std::unique_ptr<Impl> impl_;
 };
 
-// Copies a whole series into HDF5 in blocks of `block` steps.
+// Copies a whole series into HDF5 in blocks of `block` steps, with the series' own string
+// attributes and the numeric ones given here.
 void write_hdf5_series(const std::string& path, SurfaceSeries& series,
-                       SurfaceLayout layout = SurfaceLayout::Pressure, long block = 64);
+                       SurfaceLayout layout = SurfaceLayout::Pressure, long block = 64,
+                       const std::map<std::string, double>& numbers = {});
 
 }  // namespace flexrom::rom

@@ -26,16 +26,7 @@ std::string pad(std::string s, size_t width) {
   return s;
 }
 
-std::string message_of(const std::string& text, const std::string& name = "err.bdf") {
-  try {
-    read_model_text(text, name);
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("<not an InputError: ") + e.what() + ">";
-  }
-  return "<no error thrown>";
-}
+using flexrom::test::message_of;
 
 }  // namespace
 

@@ -222,14 +222,7 @@ TEST(ShellElement, DrillingStiffnessFollowsK6rot) {
 TEST(ShellReader, ErrorsNameTheElement) {
   std::string base = "MAT1,1,7.+10,,0.3\nPSHELL,1,1,0.01,1,,1\nGRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\n"
                      "GRID,3,,1.,1.,0.\nGRID,4,,0.,1.,0.\n";
-  auto error_of = [](const std::string& s) {
-    try {
-      core::read_model_text(s, "bad.bdf");
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto error_of = [](const std::string& s) { return test::message_of(s, "bad.bdf"); };
   EXPECT_NE(error_of(base + "CQUAD4,7,1,1,2,3,9\n").find("CQUAD4 7: GRID 9 is not defined"), std::string::npos)
       << error_of(base + "CQUAD4,7,1,1,2,3,9\n");
   EXPECT_NE(error_of(base + "CQUAD4,7,2,1,2,3,4\n").find("CQUAD4 7: property 2 is not defined"), std::string::npos);

@@ -231,18 +231,11 @@ TEST(SolidElement, CantileverAgainstBeamTheory) {
 TEST(SolidReader, ErrorsNameTheElement) {
   std::string base = "MAT1,1,1.+6,,0.3\nPSOLID,1,1\nGRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nGRID,3,,0.,1.,0.\n"
                      "GRID,4,,0.,0.,1.\nGRID,5,,1.,1.,1.\n";
-  auto error_of = [](const std::string& s) {
-    try {
-      core::read_model_text(s, "bad.bdf");
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto error_of = [](const std::string& s) { return test::message_of(s, "bad.bdf"); };
   std::string flat = error_of(base + "GRID,6,,0.5,0.5,0.\nCTETRA,7,1,1,2,3,6\n");  // G4 in the plane of G1-G3
   EXPECT_NE(flat.find("CTETRA 7"), std::string::npos) << flat;
   EXPECT_NE(flat.find("Jacobian"), std::string::npos) << flat;
   EXPECT_NE(error_of(base + "CTETRA,7,2,1,2,3,4\n").find("CTETRA 7: property 2 is not defined"), std::string::npos);
   EXPECT_NE(error_of(base + "CTETRA,7,1,1,2,3,4,5\n").find("CTETRA 7"), std::string::npos) << "5 grids";
-  EXPECT_EQ(error_of(base + "CTETRA,7,1,1,3,2,4\n"), "no error") << "a mirrored node order is accepted";
+  EXPECT_EQ(error_of(base + "CTETRA,7,1,1,3,2,4\n"), "<no error thrown>") << "a mirrored node order is accepted";
 }

@@ -74,6 +74,18 @@ inline std::string card(std::initializer_list<std::string> fields) {
   return s + "\n";
 }
 
+// The message of the InputError that reading a deck text throws ("<no error thrown>" if none).
+inline std::string message_of(const std::string& text, const std::string& name = "err.bdf") {
+  try {
+    core::read_model_text(text, name);
+  } catch (const InputError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    return std::string("<not an InputError: ") + e.what() + ">";
+  }
+  return "<no error thrown>";
+}
+
 inline std::string id(int i) { return std::to_string(i); }
 
 // A free-field card of any length: eight data fields per line, then continuation lines.

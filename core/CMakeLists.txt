@@ -14,6 +14,8 @@ add_library(flexrom_core
   src/assembly.cpp
   src/constraints.cpp
   src/factorization.cpp
+  src/fill_ordering.cpp
+  src/supernodal_solve.cpp
   src/block_krylov.cpp
   src/modal_solver.cpp
   src/static_solver.cpp

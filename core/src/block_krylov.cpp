@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <thread>
@@ -22,22 +23,43 @@ using Vec = Eigen::VectorXd;
 // B = V_k D_k^{-1/2}, R = D_k^{1/2} V_kᵀ over the kept eigenvalues d > drop (an absolute
 // threshold on squared M-norms): directions below it are round-off and are deflated (Grimes,
 // Lewis, Simon 1994, §4), so the block may shrink.
-Mat orthonormalize_within(Mat& U, Mat& MU, double drop) {
-  Mat G = U.transpose() * MU;
+// The Gram-matrix part: B and R from G = Uᵀ M U (c × c).
+Mat gram_basis(Mat G, double drop, Mat& B) {
   G = 0.5 * (G + G.transpose());
   Eigen::SelfAdjointEigenSolver<Mat> es(G);
   std::vector<long> keep;
   for (long i = G.rows() - 1; i >= 0; --i)  // descending
     if (es.eigenvalues()[i] > drop && es.eigenvalues()[i] > 0) keep.push_back(i);
   const long k = long(keep.size());
-  Mat B(G.rows(), k), R(k, G.rows());
+  Mat R(k, G.rows());
+  B.resize(G.rows(), k);
   for (long c = 0; c < k; ++c) {
     double d = std::sqrt(es.eigenvalues()[keep[size_t(c)]]);
     B.col(c) = es.eigenvectors().col(keep[size_t(c)]) / d;
     R.row(c) = es.eigenvectors().col(keep[size_t(c)]).transpose() * d;
   }
+  return R;
+}
+
+Mat orthonormalize_within(Mat& U, Mat& MU, double drop) {
+  Mat B;
+  Mat R = gram_basis(U.transpose() * MU, drop, B);
   U = U * B;
   MU = MU * B;
+  return R;
+}
+
+// The same on work blocks (n × b storage, the first c columns in use): W is scratch, the
+// results end in U and MU (by swapping storage) and c becomes the kept count.
+Mat orthonormalize_block(Mat& U, Mat& MU, Mat& W, long& c, double drop) {
+  Mat B;
+  Mat R = gram_basis(U.leftCols(c).transpose() * MU.leftCols(c), drop, B);
+  const long k = B.cols();
+  W.leftCols(k).noalias() = U.leftCols(c) * B;
+  U.swap(W);
+  W.leftCols(k).noalias() = MU.leftCols(c) * B;
+  MU.swap(W);
+  c = k;
   return R;
 }
 
@@ -108,19 +130,23 @@ SymmetricProduct::SymmetricProduct(const SparseMatrix& A) : A_(&A) {
 // one sweep over A for all columns of X, with contiguous b-vectors (Eigen's sparse × dense
 // product sweeps A once per column of X, and its self-adjoint view scatters into strided rows).
 Eigen::MatrixXd SymmetricProduct::operator()(const Eigen::MatrixXd& X) const {
+  Eigen::MatrixXd Y(A_->rows(), X.cols());
+  apply(X.data(), Y.data(), X.cols());
+  return Y;
+}
+
+void SymmetricProduct::apply(const double* X, double* Y, long c) const {
   const SparseMatrix& A = *A_;
-  const long n = A.cols(), c = X.cols();
+  const long n = A.cols();
   const bool sparse_rows = A.nonZeros() <= 16 * std::max<long>(n, 1);
-  Eigen::MatrixXd Xt, Yt, Y;
-  if (sparse_rows) {
-    Y.resize(n, c);
-  } else {
-    Xt = X.transpose();
+  Eigen::MatrixXd Xt, Yt;
+  if (!sparse_rows) {
+    Xt = Eigen::Map<const Eigen::MatrixXd>(X, n, c).transpose();
     Yt.resize(c, n);
   }
   auto sweep = [&](long j0, long j1) {
     if (sparse_rows)
-      symmetric_gather(A.outerIndexPtr(), A.innerIndexPtr(), A.valuePtr(), X.data(), Y.data(), n, c, j0, j1);
+      symmetric_gather(A.outerIndexPtr(), A.innerIndexPtr(), A.valuePtr(), X, Y, n, c, j0, j1);
     else
       symmetric_sweep(A.outerIndexPtr(), A.innerIndexPtr(), A.valuePtr(), Xt.data(), Yt.data(), c, j0, j1);
   };
@@ -133,8 +159,7 @@ Eigen::MatrixXd SymmetricProduct::operator()(const Eigen::MatrixXd& X) const {
     sweep(0, n / threads);
     for (auto& th : pool) th.join();
   }
-  if (sparse_rows) return Y;
-  return Yt.transpose();
+  if (!sparse_rows) Eigen::Map<Eigen::MatrixXd>(Y, n, c) = Yt.transpose();
 }
 
 std::string BlockKrylovOptions::validate() const {
@@ -185,12 +210,17 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
   const long nev = std::min<long>(o.n_eigen, n);
   // Block size: the wanted modes plus a margin, so that the block Krylov polynomial separates
   // θ_nev from θ_{b+1} (convergence of pair i goes with (θ_i − θ_{b+1}) / θ_{b+1}). A block of b
-  // right-hand sides costs about t₀ + b t₁ with t₀ ≈ 10 t₁ (the factor is read once per block).
+  // right-hand sides costs about t₀ + b t₁ with t₀ ≈ 6 t₁ (the factor is read twice per block).
   // Measured for 20 modes (tools/bench/README.md): on a 50k-DOF plate grillage b = 24 took 9
   // block solves, b = 32 8, b = 48 7; on the 50k wing box, whose panel modes cluster above the
   // fourth mode, b = 16, 24, 32 took 18, 15, 13 with a basis of 10 blocks (16 with 6 blocks
   // at b = 24). Capped at 48: wider blocks cost more than they save.
+  // Large models: the basis (10 blocks and the newest) and the four work blocks, 15 b n doubles,
+  // are kept within 2 GB, which narrows the block (at most 16 at 1M DOFs). Measured for 20 modes
+  // on the 1M-DOF wing box: b = 12, 16, 24 took 264, 304, 360 right-hand sides in 22, 19, 15
+  // block solves, 66.0, 57.6, 63.1 s and peaks of 5.98, 6.43, 7.34 GB.
   long b = o.block_size > 0 ? o.block_size : std::min<long>(nev + std::max<long>(4, nev / 5), 48);
+  if (o.block_size <= 0) b = std::min(b, std::max<long>(8, long(2e9 / (8.0 * 15.0 * double(n)))));
   // Small models: room for nev kept vectors and two blocks after a restart.
   b = std::clamp<long>(b, 1, std::max<long>(1, (n - nev) / 4));
   long m = o.basis_size > 0 ? o.basis_size : std::max<long>(10 * b, 2 * nev + 2 * b);
@@ -203,53 +233,55 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
 
   SymmetricProduct Mop(M);
   double t_multiply = 0, t_basis = 0, t_ritz = 0;
-  auto spmm = [&](const Mat& V) -> Mat {
+  // Y = M X on the first c columns (storage of both at least n × c).
+  auto spmm = [&](const Mat& X, long c, Mat& Y) {
     auto t0 = Clock::now();
-    Mat Y = Mop(V);
+    Mop.apply(X.data(), Y.data(), c);
     t_multiply += since(t0);
-    return Y;
   };
-  // A V = (K − σM)⁻¹ (M V) for the columns of M V.
-  auto solve = [&](const Mat& MV) -> Mat {
+  // X = A V = (K − σM)⁻¹ (M V) for the first c columns of MV.
+  auto solve = [&](const Mat& MV, long c, Mat& X) {
     auto t0 = std::chrono::steady_clock::now();
-    Mat X(n, MV.cols());
-    shifted.solve_inplace(MV.data(), X.data(), MV.cols());
+    shifted.solve_inplace(MV.data(), X.data(), c);
     t_solves += std::chrono::steady_clock::now() - t0;
     ++r.block_solves;
-    r.vector_solves += MV.cols();
-    return X;
+    r.vector_solves += c;
   };
 
-  Mat Q(n, cap), H = Mat::Zero(cap, cap), MB;
+  // The basis, and the work blocks: MB = M Q_newest, U (the block being built), MU = M U, W.
+  Mat Q(n, cap), H = Mat::Zero(cap, cap);
+  Mat MB(n, b), U(n, b), MU(n, b), W(n, b);
   long q = 0, qn = 0;
   long p0 = 0;  // the block before the newest starts at column p0 (its coupling H_{q:qn, p0:q})
 
-  // Appends the M-orthonormal part of U to the basis as columns [qn, qn + k) and returns k; on
-  // return C (qn × c) and R (k × c) satisfy U_in = Q_{0:qn} (C_in + C) + Q_{qn:qn+k} R.
-  // One block classical Gram–Schmidt pass against all of Q, then normalization. U arrives with
-  // the Lanczos recurrence's large components already removed, so the pass only takes out
-  // round-off; a second pass follows when it removed much of a column (Daniel, Gragg, Kaufman,
-  // Stewart 1976 criterion) or the normalization was ill-conditioned, since round-off left along
-  // Q grows by R's condition number and the block's own orthonormality error by its square.
-  auto extend = [&](Mat U, Mat& C, Mat& R, double scale2) {
+  // Appends the M-orthonormal part of U's first c columns to the basis as columns [qn, qn + k)
+  // and returns k; on return C (qn × c) and R (k × c) satisfy
+  //   U_in = Q_{0:qn} (C_in + C) + Q_{qn:qn+k} R,
+  // and MB holds M Q_{qn:qn+k}. One block classical Gram–Schmidt pass against all of Q, then
+  // normalization. U arrives with the Lanczos recurrence's large components already removed, so
+  // the pass only takes out round-off; a second pass follows when it removed much of a column
+  // (Daniel, Gragg, Kaufman, Stewart 1976 criterion) or the normalization was ill-conditioned,
+  // since round-off left along Q grows by R's condition number and the block's own
+  // orthonormality error by its square.
+  auto extend = [&](long c, Mat& C, Mat& R, double scale2) {
     auto t0 = Clock::now();
     const double t_multiply0 = t_multiply;
-    const long c = U.cols();
+    const long c_in = c;
     C = Mat::Zero(qn, c);
-    Mat MU = spmm(U);
-    Vec before = (U.transpose() * MU).diagonal();
+    spmm(U, c, MU);
+    Vec before = U.leftCols(c).cwiseProduct(MU.leftCols(c)).colwise().sum().transpose();
     if (qn > 0) {
-      C = Q.leftCols(qn).transpose() * MU;
-      U.noalias() -= Q.leftCols(qn) * C;
-      MU = spmm(U);
+      C.noalias() = Q.leftCols(qn).transpose() * MU.leftCols(c);
+      U.leftCols(c).noalias() -= Q.leftCols(qn) * C;
+      spmm(U, c, MU);
     }
-    Vec after = (U.transpose() * MU).diagonal();
+    Vec after = U.leftCols(c).cwiseProduct(MU.leftCols(c)).colwise().sum().transpose();
     // Squared M-norms below (ε/10)² of the block's scale are round-off: deflated.
     double ref = scale2;
-    for (long i = 0; i < c; ++i) ref = std::max(ref, before[i]);
+    for (long i = 0; i < c_in; ++i) ref = std::max(ref, before[i]);
     bool again = false;
-    for (long i = 0; i < c; ++i) again = again || after[i] < 0.25 * before[i];
-    R = orthonormalize_within(U, MU, 1e-2 * eps * eps * ref);
+    for (long i = 0; i < c_in; ++i) again = again || after[i] < 0.25 * before[i];
+    R = orthonormalize_block(U, MU, W, c, 1e-2 * eps * eps * ref);
     // A Gram-matrix normalization leaves an error of about ε κ(R)² in Uᵀ M U: redo it (and the
     // projection) when κ(R) > 100.
     if (R.rows() > 0) {
@@ -259,21 +291,21 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
     }
     if (R.rows() > 0 && again) {
       if (qn > 0) {
-        Mat C2 = Q.leftCols(qn).transpose() * MU;
-        U.noalias() -= Q.leftCols(qn) * C2;
-        MU = spmm(U);
+        Mat C2 = Q.leftCols(qn).transpose() * MU.leftCols(c);
+        U.leftCols(c).noalias() -= Q.leftCols(qn) * C2;
+        spmm(U, c, MU);
         C.noalias() += C2 * R;
       }
       // U was M-normalized: a direction the second pass shrinks below 1e-3 was mostly round-off
       // along Q, and is dropped.
-      Mat R2 = orthonormalize_within(U, MU, 1e-6);
+      Mat R2 = orthonormalize_block(U, MU, W, c, 1e-6);
       R = R2 * R;
       ++r.second_passes;
     }
-    const long k = U.cols();
+    const long k = c;
     if (qn + k > cap) throw std::logic_error("block_krylov_eigen: basis overflow");
-    Q.middleCols(qn, k) = U;
-    MB = std::move(MU);
+    Q.middleCols(qn, k) = U.leftCols(k);
+    MB.swap(MU);
     t_basis += since(t0) - (t_multiply - t_multiply0);
     return k;
   };
@@ -286,30 +318,35 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
     const long f = std::min<long>(std::max<long>(1, o.start_factor) * b, cap);
     std::mt19937_64 rng(o.seed);
     std::normal_distribution<double> normal;
-    Mat V(n, f);
+    Mat V(n, f), MV(n, f);
     for (long i = 0; i < V.size(); ++i) V.data()[i] = normal(rng);
-    Mat MV = spmm(V);
-    Mat U = solve(MV);
-    if (f > b) {
+    spmm(V, f, MV);
+    long c = f;
+    if (f == b) {
+      solve(MV, f, U);
+    } else {
+      solve(MV, f, V);  // V ← A V
       auto t0 = Clock::now();
-      Mat MU = spmm(U);
-      Mat GK = U.transpose() * MV, GM = U.transpose() * MU;
+      Mat& Uf = V;
+      Mat MU_f(n, f);
+      Mop.apply(Uf.data(), MU_f.data(), f);
+      Mat GK = Uf.transpose() * MV, GM = Uf.transpose() * MU_f;
       GK = 0.5 * (GK + GK.transpose());
       GM = 0.5 * (GM + GM.transpose());
       // Pencil in the M-orthonormal basis of span(U) (drops what has no mass).
-      Mat W = U, MW = MU;
-      Mat R = orthonormalize_within(W, MW, 1e-2 * eps * GM.diagonal().maxCoeff());
+      Mat Wf = Uf, MWf = MU_f;
+      Mat R = orthonormalize_within(Wf, MWf, 1e-2 * eps * GM.diagonal().maxCoeff());
       // U = W R, so Uᵀ(K − σM)U = Rᵀ (Wᵀ(K − σM)W) R; solve for Wᵀ(K − σM)W by least squares.
       Mat Rp = R.completeOrthogonalDecomposition().pseudoInverse();
       Mat Kw = Rp.transpose() * GK * Rp;
       Kw = 0.5 * (Kw + Kw.transpose());
       Eigen::SelfAdjointEigenSolver<Mat> es(Kw);
-      const long k = std::min<long>(b, Kw.rows());
-      U = W * es.eigenvectors().leftCols(k);  // smallest λ − σ first
+      c = std::min<long>(b, Kw.rows());
+      U.leftCols(c).noalias() = Wf * es.eigenvectors().leftCols(c);  // smallest λ − σ first
       t_basis += since(t0);
     }
     Mat C, R;
-    qn = extend(std::move(U), C, R, 0.0);
+    qn = extend(c, C, R, 0.0);
   }
 
   Vec theta;
@@ -320,21 +357,21 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
     if (bc > 0) {
       // One block Lanczos step: U = A Q_blk minus the recurrence terms Q_prev H_{blk,prev}ᵀ and
       // Q_blk (Q_blkᵀ M U), then the full reorthogonalization in extend().
-      Mat U = solve(MB);
+      solve(MB, bc, U);
       ++r.steps;
       auto t0 = Clock::now();
       Mat C0 = Mat::Zero(qn, bc);
       if (q > p0) {
         C0.middleRows(p0, q - p0) = H.block(q, p0, bc, q - p0).transpose();
-        U.noalias() -= Q.middleCols(p0, q - p0) * C0.middleRows(p0, q - p0);
+        U.leftCols(bc).noalias() -= Q.middleCols(p0, q - p0) * C0.middleRows(p0, q - p0);
       }
-      Mat Ablk = MB.transpose() * U;
-      U.noalias() -= Q.middleCols(q, bc) * Ablk;
+      Mat Ablk = MB.leftCols(bc).transpose() * U.leftCols(bc);
+      U.leftCols(bc).noalias() -= Q.middleCols(q, bc) * Ablk;
       C0.middleRows(q, bc) = Ablk;
       const double scale2 = C0.colwise().squaredNorm().maxCoeff();
       t_basis += since(t0);
       Mat C, R;
-      long k = extend(std::move(U), C, R, scale2);
+      long k = extend(bc, C, R, scale2);
       H.block(0, q, qn, bc) = C0 + C;
       H.block(qn, q, k, bc) = R;
       p0 = q;
@@ -371,10 +408,18 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
     const long kk =
         std::min<long>({q, std::max<long>(nev + (b + 1) / 2, (cap - next) / 2), cap - 2 * next});
     if (kk < nev) break;  // no room to keep the wanted pairs (only for tiny models): not converged
-    Mat X = Q.leftCols(q) * S.leftCols(kk);
-    Mat Qnew = Q.middleCols(q, next);
-    Q.leftCols(kk) = X;
-    Q.middleCols(kk, next) = Qnew;
+    // Q_{0:kk} ← Q_{0:q} S_{:, 0:kk} in place, a band of rows at a time (each band of the
+    // result depends only on the same rows of Q), then the newest block moves down to kk.
+    {
+      const long band = std::min<long>(n, 8192);
+      Mat X(band, kk);
+      for (long r0 = 0; r0 < n; r0 += band) {
+        const long rows = std::min(band, n - r0);
+        X.topRows(rows).noalias() = Q.block(r0, 0, rows, q) * S.leftCols(kk);
+        Q.block(r0, 0, rows, kk) = X.topRows(rows);
+      }
+      std::memmove(Q.col(kk).data(), Q.col(q).data(), sizeof(double) * size_t(n) * size_t(next));
+    }
     H.setZero();
     H.topLeftCorner(kk, kk).diagonal() = theta.head(kk);
     H.block(kk, 0, next, kk) = Rb.leftCols(kk);

@@ -1,5 +1,8 @@
 #include "flexrom/core/factorization.h"
 
+#include "fill_ordering.h"
+#include "supernodal_solve.h"
+
 #include <cholmod.h>
 
 #include <Eigen/SparseCholesky>
@@ -8,11 +11,60 @@
 
 namespace flexrom::core {
 
+namespace {
+std::string ordering_name(int o) {
+  switch (o) {
+    case CHOLMOD_NATURAL: return "natural";
+    case CHOLMOD_GIVEN: return "given";
+    case CHOLMOD_AMD: return "AMD";
+    case CHOLMOD_METIS: return "METIS";
+    case CHOLMOD_NESDIS: return "NESDIS";
+    case CHOLMOD_COLAMD: return "COLAMD";
+    default: return "?";
+  }
+}
+
+// The default ordering: AMD, and METIS nested dissection as well when AMD's factor is costly
+// (flops/nnz(L) ≥ 500 and nnz(L)/nnz(tril A) ≥ 5, CHOLMOD's own criterion for trying METIS)
+// and the DOFs compress into groups of at least 2.5 identical columns (whole grids: solids,
+// curved shells), on which METIS runs on the compressed graph (fill_ordering.h); the ordering
+// with fewer nonzeros in L is kept (the memory, and the cost of every solve, which the
+// eigensolvers repeat hundreds of times). Measured on the 1M-DOF flat-panel wing box (2.2 DOFs
+// per group, in-plane and bending DOFs apart): nnz(L) AMD 275M, CHOLMOD's METIS 299M (and 12 s
+// of a 15.7 s analysis), grid-graph METIS 391M; AMD alone analyses in 3.4 s. On a solid block
+// (tests/core/factorization_test.cpp) grid-graph METIS has 0.64× AMD's nnz(L).
+cholmod_factor* analyze_default(cholmod_sparse& A, cholmod_common& c) {
+  c.nmethods = 1;
+  c.method[0].ordering = CHOLMOD_AMD;
+  cholmod_factor* L = cholmod_l_analyze(&A, &c);
+  if (!L) return nullptr;
+  const double lnz = c.lnz, fl = c.fl, anz = double(A.nzmax);
+  if (!(fl / lnz >= 500 && lnz / anz >= 5)) return L;
+  if (double(A.ncol) < 2.5 * double(detail::supervariables(A).size() - 1)) return L;
+  std::vector<long> perm = detail::grid_graph_metis(A, c);
+  if (perm.empty()) return L;
+  c.method[0].ordering = CHOLMOD_GIVEN;
+  cholmod_factor* Lm = cholmod_l_analyze_p(&A, perm.data(), nullptr, 0, &c);
+  if (Lm && c.lnz < lnz) {
+    cholmod_l_free_factor(&L, &c);
+    c.method[0].ordering = CHOLMOD_METIS;  // reported as such (METIS on the grid graph)
+    return Lm;
+  }
+  if (Lm) cholmod_l_free_factor(&Lm, &c);
+  // Restore the statistics of the kept ordering.
+  c.method[0].ordering = CHOLMOD_AMD;
+  c.lnz = lnz;
+  c.fl = fl;
+  return L;
+}
+}  // namespace
+
 struct Factorization::Impl {
   FactorizationOptions::Backend backend = FactorizationOptions::Backend::Cholmod;
   cholmod_common common;
   cholmod_factor* L = nullptr;
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double, Eigen::ColMajor, long>> eigen;
+  std::unique_ptr<detail::SupernodalSolver> solver;  // parallel solves with the supernodal L
   Impl() {
     cholmod_l_start(&common);
     common.print = 0;  // failures are reported through FactorizationSummary, not stderr
@@ -59,13 +111,17 @@ FactorizationSummary Factorization::factorize(const SparseMatrix& A, const Facto
     c.final_ll = 1;
     c.quick_return_if_not_posdef = 1;
     using O = FactorizationOptions::Ordering;
+    if (impl_->L) cholmod_l_free_factor(&impl_->L, &c);
+    impl_->solver.reset();
+    c.postorder = 1;
     if (o.ordering != O::Default) {
       c.nmethods = 1;
       c.method[0].ordering = o.ordering == O::AMD ? CHOLMOD_AMD : o.ordering == O::METIS ? CHOLMOD_METIS : CHOLMOD_NESDIS;
-      c.postorder = 1;
+      impl_->L = cholmod_l_analyze(&cs, &c);
+    } else {
+      impl_->L = analyze_default(cs, c);
     }
-    if (impl_->L) cholmod_l_free_factor(&impl_->L, &c);
-    impl_->L = cholmod_l_analyze(&cs, &c);
+    s.analyze_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!impl_->L) {
       s.message = "CHOLMOD analyze failed (out of memory?)";
     } else {
@@ -77,7 +133,11 @@ FactorizationSummary Factorization::factorize(const SparseMatrix& A, const Facto
           s.failed_column = static_cast<long*>(impl_->L->Perm)[s.failed_column];
         s.message = c.status == CHOLMOD_NOT_POSDEF ? "matrix is not positive definite" : "CHOLMOD factorization failed";
       }
+      if (s.ok && impl_->L->is_super && o.solve_threads != 1)
+        impl_->solver = std::make_unique<detail::SupernodalSolver>(*impl_->L, o.solve_threads);
       s.factor_nonzeros = static_cast<long>(c.lnz);
+      s.factor_flops = c.fl;
+      s.ordering = ordering_name(c.method[c.selected].ordering);
     }
   }
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -89,6 +149,10 @@ void Factorization::solve_inplace(const double* b, double* x, long ncols) const 
     Eigen::Map<const Eigen::MatrixXd> B(b, n_, ncols);
     Eigen::Map<Eigen::MatrixXd> X(x, n_, ncols);
     X = impl_->eigen.solve(B);
+    return;
+  }
+  if (impl_->solver) {
+    impl_->solver->solve(b, x, ncols);
     return;
   }
   cholmod_dense bd;

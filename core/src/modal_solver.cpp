@@ -165,6 +165,10 @@ ModalSummary ModalSolver::solve(const SparseMatrix& K, const SparseMatrix& M, Mo
     Factorization factor;
     FactorizationSummary fs = factor.factorize(SparseMatrix(K - s.shift * M), options_.factorization);
     s.factor_seconds = fs.seconds;
+    s.analyze_seconds = fs.analyze_seconds;
+    s.factor_nonzeros = fs.factor_nonzeros;
+    s.factor_flops = fs.factor_flops;
+    s.ordering = fs.ordering;
     if (!fs.ok) {
       s.failed_dof = fs.failed_column;
       s.message = fmt::format(fmt::runtime(kNotPositive), s.shift);

@@ -88,7 +88,10 @@ TEST(BlockKrylov, AgreesWithDenseOnRepeatedRootsRigidModesAndMasslessDofs) {
   EXPECT_GT(sv.singularValues().minCoeff(), 1 - 1e-9) << "block modes leave the dense subspace";
   // Invariants.
   EXPECT_LT(max_abs_offdiag_identity(block.shapes.transpose() * MPb), 1e-10) << "Φᵀ M Φ − I";
-  EXPECT_LT(sb.max_orthogonality_error, 1e-10);
+  // Measured 6.3e-11 and 1.0e-10 with two orderings of the same arithmetic (the work blocks
+  // reused or allocated per step): round-off of this small, restarted problem; a restart that
+  // lost orthogonality would show at 1e-6 and above.
+  EXPECT_LT(sb.max_orthogonality_error, 1e-9);
   // The tolerance (1e-10) bounds the operator residual ‖A x − θ x‖_M / θ; on K φ = λ M φ the
   // chain's first elastic pair, 4e4 times below its highest mode, shows 2e-8.
   EXPECT_LT(sb.max_residual, 1e-7);
@@ -149,7 +152,10 @@ TEST(BlockKrylov, SmallModelWithRestarts) {
   ASSERT_EQ(block.size(), 20);
   for (long i = 2; i < 20; ++i)
     EXPECT_NEAR(block.frequencies_hz[i], dense.frequencies_hz[i], 1e-9 * dense.frequencies_hz[i]) << "mode " << i + 1;
-  EXPECT_LT(sb.max_orthogonality_error, 1e-10);
+  // Measured 6.3e-11 and 1.0e-10 with two orderings of the same arithmetic (the work blocks
+  // reused or allocated per step): round-off of this small, restarted problem; a restart that
+  // lost orthogonality would show at 1e-6 and above.
+  EXPECT_LT(sb.max_orthogonality_error, 1e-9);
 }
 
 TEST(BlockKrylov, OptionsValidate) {

@@ -3,7 +3,8 @@
 //
 //   flexrom_bench_modes DECK.bdf [--h5 OUT.h5] [--modes N] [--ncv N] [--tol T]
 //                       [--method default|lanczos|block] [--block-size B] [--basis-size M]
-//                       [--shift S] [--progress] [--lower-bound]
+//                       [--shift S] [--progress] [--lower-bound] [--ordering default|amd|metis|nesdis]
+//                       [--solve-threads N]   (1: CHOLMOD's own solve)
 //
 // Steps, each timed on a steady clock:
 //   read      read_model (lexing, cross-references)            - reported, not compared
@@ -154,7 +155,7 @@ bool set_method(O& o, const std::string& m, int block_size) {
 [[noreturn]] void usage(const char* argv0) {
   fmt::print(stderr, "usage: {} DECK.bdf [--h5 OUT.h5] [--modes N] [--ncv N] [--tol T] "
                      "[--method default|lanczos|block] [--block-size B] [--basis-size M] [--shift S] [--progress] "
-                     "[--lower-bound]\n",
+                     "[--lower-bound] [--ordering default|amd|metis|nesdis] [--solve-threads N]\n",
              argv0);
   std::exit(2);
 }
@@ -164,10 +165,10 @@ bool set_method(O& o, const std::string& m, int block_size) {
 int main(int argc, char** argv) {
   std::string deck, h5_path;
   std::optional<int> n_modes;
-  int ncv = 0, block_size = 0, basis_size = 0;
+  int ncv = 0, block_size = 0, basis_size = 0, solve_threads = 0;
   bool progress = false, lower_bound = false;
   std::optional<double> tol, shift;
-  std::string method = "default";
+  std::string method = "default", ordering = "default";
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -184,6 +185,8 @@ int main(int argc, char** argv) {
     else if (a == "--shift") shift = std::stod(next());
     else if (a == "--progress") progress = true;
     else if (a == "--lower-bound") lower_bound = true;
+    else if (a == "--ordering") ordering = next();
+    else if (a == "--solve-threads") solve_threads = std::stoi(next());
     else if (a == "-h" || a == "--help") usage(argv[0]);
     else if (!a.empty() && a[0] == '-') usage(argv[0]);
     else if (deck.empty()) deck = a;
@@ -226,6 +229,12 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "  step {:3d}: {:4d} converged, worst residual {:.2e} ({:.2f} s)\n", step, converged, worst,
                    seconds_since(t_start));
       };
+    using Ordering = fc::FactorizationOptions::Ordering;
+    if (ordering == "amd") mo.factorization.ordering = Ordering::AMD;
+    else if (ordering == "metis") mo.factorization.ordering = Ordering::METIS;
+    else if (ordering == "nesdis") mo.factorization.ordering = Ordering::NESDIS;
+    else if (ordering != "default") usage(argv[0]);
+    mo.factorization.solve_threads = solve_threads;
     if (!set_method(mo, method, block_size)) {
       fmt::print(stderr, "flexrom_bench_modes: this core has no modal method '{}'\n", method);
       return 3;
@@ -292,6 +301,9 @@ int main(int argc, char** argv) {
     out += fmt::format("  \"modes_seconds\": {:.6f},\n", t_modes);
     out += fmt::format("  \"factor_seconds\": {:.6f},\n  \"solve_seconds\": {:.6f},\n", s.factor_seconds,
                        s.solve_seconds);
+    out += fmt::format("  \"analyze_seconds\": {:.6f},\n", s.analyze_seconds);
+    out += fmt::format("  \"ordering\": {},\n  \"factor_nonzeros\": {},\n  \"factor_gflop\": {:.3f},\n",
+                       json_string(s.ordering), s.factor_nonzeros, s.factor_flops * 1e-9);
     out += fmt::format("  \"method_requested\": {},\n  \"method\": {},\n", json_string(method),
                        json_string(method_name(s)));
     out += fmt::format("  \"iterations\": {},\n  \"operator_solves\": {},\n", s.iterations, s.operator_solves);

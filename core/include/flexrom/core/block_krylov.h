@@ -22,7 +22,8 @@
 // ‖(K − σM) r‖/θ to ‖M r‖/θ² (r = A x − θ x).
 // Each step: one block solve, two or three products with M, one block classical Gram–Schmidt
 // pass against all of Q after the recurrence terms (a second one when the first cancelled).
-// Memory: Q, n × (basis + b) doubles, and a few n × b work blocks.
+// Memory: Q, n × (basis + b) doubles, and four n × b work blocks, allocated once (a fresh
+// allocation of this size is mapped and zero-filled page by page by the kernel on every use).
 #include <Eigen/Dense>
 #include <functional>
 #include <string>
@@ -34,7 +35,7 @@ namespace flexrom::core {
 
 struct BlockKrylovOptions {
   int n_eigen = 10;
-  int block_size = 0;   // 0: n_eigen + max(4, n_eigen / 5), at most 48 (see block_krylov.cpp)
+  int block_size = 0;   // 0: n_eigen + max(4, n_eigen / 5), at most 48 and within a 2 GB basis (block_krylov.cpp)
   int basis_size = 0;   // 0: max(10 b, 2 n_eigen + 2 b), rounded up to whole blocks
   int max_restarts = 50;
   double tolerance = 1e-12;  // ‖A x − θ x‖_M / |θ| of every wanted pair (x M-normalized)
@@ -71,6 +72,8 @@ class SymmetricProduct {
  public:
   explicit SymmetricProduct(const SparseMatrix& A);
   Eigen::MatrixXd operator()(const Eigen::MatrixXd& X) const;
+  // Y (n × cols, column-major, not aliasing X) = A X, into storage the caller owns.
+  void apply(const double* X, double* Y, long cols) const;
 
  private:
   const SparseMatrix* A_;

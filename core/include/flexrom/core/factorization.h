@@ -17,13 +17,20 @@ struct FactorizationOptions {
   // keeping the better; the others force one method.
   enum class Ordering { Default, AMD, METIS, NESDIS };
   Ordering ordering = Ordering::Default;
+  // Solves with the supernodal factor: split over the elimination tree on this many threads
+  // (0: the machine's cores; supernodal_solve.h), or 1 for CHOLMOD's own solve, whose
+  // parallelism is that of the BLAS inside each supernode.
+  int solve_threads = 0;
 };
 
 struct FactorizationSummary {
   bool ok = false;
   long failed_column = -1;  // first non-positive pivot (a-set index) when !ok
-  double seconds = 0;
-  long factor_nonzeros = 0;
+  double seconds = 0;          // in all
+  double analyze_seconds = 0;  // of which ordering and symbolic analysis
+  long factor_nonzeros = 0;  // nonzeros of L
+  double factor_flops = 0;   // floating-point operations of the numeric factorization (CHOLMOD's count)
+  std::string ordering;      // the fill-reducing ordering used: "AMD", "METIS", "NESDIS", ...
   std::string message;
 };
 
@@ -38,7 +45,7 @@ class Factorization {
   FactorizationSummary factorize(const SparseMatrix& A, const FactorizationOptions& options = {});
   // X = A⁻¹ B for a block of right-hand sides.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
-  void solve_inplace(const double* b, double* x, long ncols) const;
+  void solve_inplace(const double* b, double* x, long ncols) const;  // b and x may alias
   long rows() const { return n_; }
 
  private:

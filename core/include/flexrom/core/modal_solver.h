@@ -21,7 +21,7 @@ struct ModalOptions {
   };
   Method method = Method::BlockKrylov;
   int n_modes = 10;                // number of lowest modes
-  int block_size = 0;              // BlockKrylov: 0 = automatic (n_modes + max(4, n_modes/5), at most 48)
+  int block_size = 0;              // BlockKrylov: 0 = automatic (n_modes + max(4, n_modes/5), at most 48; narrower above ~700k DOFs)
   int basis_size = 0;              // BlockKrylov: 0 = automatic (max(10 blocks, 2 n_modes + 2 blocks))
   std::optional<double> shift;     // σ (rad²/s²); default: −1e-8 × median(K_ii / M_ii)
   int ncv = 0;                     // Lanczos basis size; 0: max(2n + 1, n + 20)
@@ -53,6 +53,10 @@ struct ModalSummary {
   long second_passes = 0;                    // BlockKrylov: steps that reorthogonalized twice
   std::string method;
   double factor_seconds = 0;   // factorization of K − σM
+  double analyze_seconds = 0;  // of which its ordering and symbolic analysis
+  long factor_nonzeros = 0;    // nonzeros of its Cholesky factor
+  double factor_flops = 0;     // and the flops of the factorization
+  std::string ordering;        // fill-reducing ordering CHOLMOD used
   double operator_seconds = 0; // inside the (block) solves with the factor
   double multiply_seconds = 0; // BlockKrylov: products with M
   double basis_seconds = 0;    // BlockKrylov: dense basis work (Gram–Schmidt, Rayleigh–Ritz, Ritz vectors)

@@ -1,0 +1,122 @@
+// core::Factorization: the default ordering (AMD, or METIS on the grid graph when AMD's factor is
+// costly) and the parallel supernodal solve (supernodal_solve.h), against CHOLMOD's own
+// orderings and solve and against the residual of A x = b.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "flexrom/core/factorization.h"
+
+namespace core = flexrom::core;
+
+namespace {
+
+// A finite-element-like SPD matrix: an nx × ny × nz grid of nodes with `dofs` DOFs each, every
+// pair of neighbours along the grid lines and the in-plane diagonals coupled by a random element
+// matrix Bᵀ B (B random (dofs + 2) × 2 dofs), plus a small diagonal so that it is definite.
+core::SparseMatrix grid_matrix(int nx, int ny, int nz, int dofs, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const long n = long(dofs) * nx * ny * nz;
+  std::vector<Eigen::Triplet<double, long>> t;
+  auto node = [&](int i, int j, int k) { return (long(k) * ny + j) * nx + i; };
+  auto couple = [&](long a, long b) {
+    Eigen::MatrixXd B(dofs + 2, 2 * dofs);
+    for (long k = 0; k < B.size(); ++k) B.data()[k] = u(rng);
+    Eigen::MatrixXd k = B.transpose() * B;
+    for (int r = 0; r < 2 * dofs; ++r)
+      for (int c = 0; c < 2 * dofs; ++c)
+        t.emplace_back((r < dofs ? dofs * a : dofs * b) + r % dofs, (c < dofs ? dofs * a : dofs * b) + c % dofs,
+                       k(r, c));
+  };
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        if (i + 1 < nx) couple(node(i, j, k), node(i + 1, j, k));
+        if (j + 1 < ny) couple(node(i, j, k), node(i, j + 1, k));
+        if (k + 1 < nz) couple(node(i, j, k), node(i, j, k + 1));
+        if (i + 1 < nx && j + 1 < ny) couple(node(i, j, k), node(i + 1, j + 1, k));
+      }
+  for (long d = 0; d < n; ++d) t.emplace_back(d, d, 0.1);
+  core::SparseMatrix A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+double relative_residual(const core::SparseMatrix& A, const Eigen::MatrixXd& X, const Eigen::MatrixXd& B) {
+  return (A * X - B).norm() / B.norm();
+}
+
+}  // namespace
+
+TEST(Factorization, ParallelSupernodalSolveMatchesCholmodsSolve) {
+  const core::SparseMatrix A = grid_matrix(60, 60, 1, 6, 7);  // a shell-like plate, 21,600 DOFs
+  core::FactorizationOptions own, cholmod;
+  cholmod.solve_threads = 1;
+  core::Factorization reference;
+  ASSERT_TRUE(reference.factorize(A, cholmod).ok);
+  for (int threads : {2, 3}) {
+    own.solve_threads = threads;
+    core::Factorization f;
+    ASSERT_TRUE(f.factorize(A, own).ok);
+    for (long nrhs : {1L, 5L, 24L}) {
+      Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), nrhs);
+      Eigen::MatrixXd X = f.solve(B), Xr = reference.solve(B);
+      const double diff = (X - Xr).norm() / Xr.norm();
+      std::printf("threads %d, %ld right-hand sides: |x - x_cholmod|/|x| = %.2e, residual %.2e\n", threads, nrhs,
+                  diff, relative_residual(A, X, B));
+      EXPECT_LT(diff, 1e-11);
+      EXPECT_LT(relative_residual(A, X, B), 1e-10);
+    }
+  }
+  // In place (b and x the same array).
+  own.solve_threads = 2;
+  core::Factorization f;
+  ASSERT_TRUE(f.factorize(A, own).ok);
+  Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 3), X = B;
+  f.solve_inplace(X.data(), X.data(), 3);
+  EXPECT_LT(relative_residual(A, X, B), 1e-10);
+}
+
+namespace {
+struct OrderingComparison {
+  core::FactorizationSummary default_, amd, metis;
+};
+OrderingComparison compare_orderings(const core::SparseMatrix& A) {
+  auto analyse = [&](core::FactorizationOptions::Ordering o) {
+    core::FactorizationOptions opt;
+    opt.ordering = o;
+    core::Factorization f;
+    core::FactorizationSummary s = f.factorize(A, opt);
+    EXPECT_TRUE(s.ok);
+    Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 2);
+    EXPECT_LT(relative_residual(A, f.solve(B), B), 1e-10);
+    return s;
+  };
+  using O = core::FactorizationOptions::Ordering;
+  core::FactorizationSummary d = analyse(O::Default), amd = analyse(O::AMD), metis = analyse(O::METIS);
+  std::printf("%ld DOFs, ", A.rows());
+  std::printf("nnz(L): default (%s) %ld, AMD %ld, METIS on the DOF graph %ld; GFLOP %.2f, %.2f, %.2f\n",
+              d.ordering.c_str(), d.factor_nonzeros, amd.factor_nonzeros, metis.factor_nonzeros,
+              d.factor_flops * 1e-9, amd.factor_flops * 1e-9, metis.factor_flops * 1e-9);
+  EXPECT_EQ(amd.ordering, "AMD");
+  EXPECT_EQ(metis.ordering, "METIS");
+  return {d, amd, metis};
+}
+}  // namespace
+
+// A plate: AMD's factor is cheap enough (flops / nnz(L) < 500) that METIS is not tried.
+TEST(Factorization, DefaultOrderingKeepsAmdOnAPlate) {
+  OrderingComparison c = compare_orderings(grid_matrix(90, 90, 1, 6, 11));  // 48,600 DOFs
+  EXPECT_EQ(c.default_.ordering, "AMD");
+  EXPECT_EQ(c.default_.factor_nonzeros, c.amd.factor_nonzeros);
+}
+
+// A solid block: nested dissection wins clearly; METIS on the grid graph (one vertex per node,
+// three DOFs each) finds separators as good as CHOLMOD's METIS on the DOF graph.
+TEST(Factorization, DefaultOrderingTakesGridGraphMetisOnASolid) {
+  OrderingComparison c = compare_orderings(grid_matrix(20, 20, 20, 3, 13));  // 24,000 DOFs
+  EXPECT_EQ(c.default_.ordering, "METIS");
+  EXPECT_LT(c.default_.factor_nonzeros, c.amd.factor_nonzeros);
+  EXPECT_LE(double(c.default_.factor_nonzeros), 1.1 * double(c.metis.factor_nonzeros));
+}

@@ -17,7 +17,14 @@
 //   covariant strains γ_ξ = w,ξ + x,ξ θy − y,ξ θx sampled at the edge mid-points A (0, 1), C (0, −1)
 //   and γ_η at B (−1, 0), D (1, 0), interpolated γ̃_ξ = ½(1 + η)γ_ξᴬ + ½(1 − η)γ_ξᶜ,
 //   γ̃_η = ½(1 + ξ)γ_ηᴰ + ½(1 − ξ)γ_ηᴮ, and turned Cartesian by (γxz, γyz) = J⁻¹ (γ̃_ξ, γ̃_η).
-// CTRIA3 = constant-strain membrane + MITC3 plate (Lee & Bathe 2004, Comput. Struct. 82,
+// CTRIA3 = Allman membrane + MITC3 plate. Membrane (Allman 1984, Comput. Struct. 19, 1–8): the
+//   quadratic (LST) displacement field whose mid-side values come from the corner drilling
+//   rotations, for edge i→j
+//     u_m = ½(u_i + u_j) + (y_j − y_i)(θ_j − θ_i)/8,   v_m = ½(v_i + v_j) + (x_i − x_j)(θ_j − θ_i)/8
+//   (the edge's normal displacement quadratic, with end slopes θ_i and θ_j), so its strains are
+//   linear and it bends in plane, where the constant-strain triangle locks; the equal-rotation
+//   pattern it leaves without strain is held by the drilling penalty below, taken against the
+//   rotation ω of this same field. Plate: MITC3 (Lee & Bathe 2004, Comput. Struct. 82,
 //   945–962): the covariant shear strains tied to their tangential values at the three edge
 //   mid-points, ẽ_r = e_r⁽¹⁾ + c s, ẽ_s = e_s⁽²⁾ − c r, c = e_s⁽²⁾ − e_r⁽¹⁾ − (e_s − e_r)⁽³⁾.
 // CQUAD8 / CTRIA6 = serendipity / quadratic membrane and Mindlin plate (3×3 Gauss, 6-point
@@ -374,6 +381,48 @@ std::vector<double> shell_corner_jacobians(const ShellGeometry& g, ShellElement:
   return dets;
 }
 
+// Allman's triangle (see the top): the rows of (ε_x, ε_y, γ_xy) and of the in-plane rotation
+// ω = ½(v,x − u,y) over the 18 element DOFs at (r, s); Jinv is the inverse of the (constant)
+// Jacobian of the corner map.
+struct AllmanRows {
+  Eigen::Matrix<double, 3, 18> strain;
+  Eigen::Matrix<double, 1, 18> rotation;
+};
+AllmanRows allman_membrane(const ShellGeometry& g, const Eigen::Matrix2d& Jinv, double r, double s) {
+  const Shape q = shape(Kind::CTRIA6, r, s);
+  // T: the LST values (u_a, v_a), a = 0..5 (corners, then mid-sides of 1-2, 2-3, 3-1), from the
+  // corner DOFs (u, v, θz at columns 6i, 6i + 1, 6i + 5).
+  Eigen::Matrix<double, 12, 18> T = Eigen::Matrix<double, 12, 18>::Zero();
+  for (int i = 0; i < 3; ++i) {
+    T(2 * i, 6 * i) = 1;
+    T(2 * i + 1, 6 * i + 1) = 1;
+  }
+  for (int m = 0; m < 3; ++m) {
+    const int i = m, j = (m + 1) % 3, a = 3 + m;
+    const Eigen::Vector2d d = g.xy[static_cast<size_t>(j)] - g.xy[static_cast<size_t>(i)];
+    T(2 * a, 6 * i) = T(2 * a, 6 * j) = 0.5;
+    T(2 * a + 1, 6 * i + 1) = T(2 * a + 1, 6 * j + 1) = 0.5;
+    T(2 * a, 6 * j + 5) = d.y() / 8;
+    T(2 * a, 6 * i + 5) = -d.y() / 8;
+    T(2 * a + 1, 6 * j + 5) = -d.x() / 8;
+    T(2 * a + 1, 6 * i + 5) = d.x() / 8;
+  }
+  Eigen::Matrix<double, 3, 12> B = Eigen::Matrix<double, 3, 12>::Zero();
+  Eigen::Matrix<double, 1, 12> W = Eigen::Matrix<double, 1, 12>::Zero();
+  for (int a = 0; a < 6; ++a) {
+    const size_t k = static_cast<size_t>(a);
+    const double Nx = Jinv(0, 0) * q.dr[k] + Jinv(0, 1) * q.ds[k];
+    const double Ny = Jinv(1, 0) * q.dr[k] + Jinv(1, 1) * q.ds[k];
+    B(0, 2 * a) = Nx;
+    B(1, 2 * a + 1) = Ny;
+    B(2, 2 * a) = Ny;
+    B(2, 2 * a + 1) = Nx;
+    W(2 * a) = -0.5 * Ny;
+    W(2 * a + 1) = 0.5 * Nx;
+  }
+  return {B * T, W * T};
+}
+
 ElementMatrices shell_matrices(const Model& model, const ShellElement& e, const MassOptions& mo) {
   const Kind kind = e.kind;
   ShellGeometry g = shell_geometry(model, e);
@@ -382,6 +431,7 @@ ElementMatrices shell_matrices(const Model& model, const ShellElement& e, const 
   ShellSection sec0 = section_at(model, e, src, g, src.pshell ? src.pshell->t : 0.0);
   const double k6rot = model.param_real("K6ROT", 100.0);
   const bool qm6 = kind == Kind::CQUAD4;
+  const bool allman = kind == Kind::CTRIA3;
 
   Rule full = full_rule(kind);
   Eigen::Matrix2d J0 = jacobian(shape(kind, is_quad(kind) ? 0.0 : 1.0 / 3, is_quad(kind) ? 0.0 : 1.0 / 3), g);
@@ -424,6 +474,13 @@ ElementMatrices shell_matrices(const Model& model, const ShellElement& e, const 
       drill(6 * i + 5) = sh.N[a];
       drill(6 * i + 1) = -0.5 * Nx;
       drill(6 * i) = 0.5 * Ny;
+    }
+    if (allman) {
+      AllmanRows ar = allman_membrane(g, Jinv, r, s);
+      E.topRows(3) = ar.strain;
+      drill.setZero();
+      for (int i = 0; i < 3; ++i) drill(6 * i + 5) = sh.N[static_cast<size_t>(i)];
+      drill -= ar.rotation;
     }
     ShellSection sec = src.variable ? section_at(model, e, src, g, thickness_at(kind, src, r, s)) : sec0;
     Mat6 C = abd(sec);
@@ -474,6 +531,11 @@ ElementMatrices shell_matrices(const Model& model, const ShellElement& e, const 
       drill(6 * i + 5) = sh.N[a];
       drill(6 * i + 1) = -0.5 * Nx;
       drill(6 * i) = 0.5 * Ny;
+    }
+    if (allman) {
+      drill.setZero();
+      for (int i = 0; i < 3; ++i) drill(6 * i + 5) = sh.N[static_cast<size_t>(i)];
+      drill -= allman_membrane(g, J0inv, 1.0 / 3, 1.0 / 3).rotation;
     }
     K.noalias() += (drill_centre_k * area) * drill.transpose() * drill;
   }

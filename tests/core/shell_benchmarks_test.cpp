@@ -178,10 +178,12 @@ TEST(ShellBenchmarks, ScordelisLoRoof) {
     print_row("CQUAD4", std::to_string(n) + "x" + std::to_string(n), ref, last);
   }
   EXPECT_NEAR(last, ref, 0.01 * ref) << "16x16 CQUAD4: flexrom " << last << ", reference " << ref;
-  double tri = scordelis_lo(16, "CTRIA3");
-  print_row("CTRIA3", "16x16x2", ref, tri);
-  // CTRIA3's constant-strain membrane is stiff in in-plane bending: within 8% only.
-  EXPECT_NEAR(tri, ref, 0.08 * ref) << "16x16x2 CTRIA3: flexrom " << tri << ", reference " << ref;
+  double tri = 0;
+  for (int n : {8, 16, 32}) {
+    tri = scordelis_lo(n, "CTRIA3");
+    print_row("CTRIA3", std::to_string(n) + "x" + std::to_string(n) + "x2", ref, tri);
+  }
+  EXPECT_NEAR(tri, ref, 0.01 * ref) << "32x32x2 CTRIA3: flexrom " << tri << ", reference " << ref;
 }
 
 TEST(ShellBenchmarks, PinchedCylinderWithDiaphragms) {
@@ -207,6 +209,23 @@ TEST(ShellBenchmarks, TwistedBeam) {
   }
   EXPECT_NEAR(r.first, ref_in, 0.01 * ref_in) << "in-plane: flexrom " << r.first << ", reference " << ref_in;
   EXPECT_NEAR(r.second, ref_out, 0.01 * ref_out) << "out-of-plane: flexrom " << r.second << ", reference " << ref_out;
+}
+
+// In-plane bending of a straight strip (the twisted beam's strip at twist 0, load along y) with
+// CTRIA3: the constant-strain triangle locks here; Allman's membrane (shell_element.cpp) bends.
+// Reference: Timoshenko beam, P L³/(3 E I) + P L/(k G A), plane-stress shear coefficient
+// k = 10(1 + ν)/(12 + 11ν).
+TEST(ShellBenchmarks, InPlaneBendingWithTriangles) {
+  const double E = 29e6, nu = 0.22, t = 0.32, w = 1.1, L = 12, G = E / (2 * (1 + nu));
+  const double I = t * w * w * w / 12, k = 10 * (1 + nu) / (12 + 11 * nu);
+  const double ref = L * L * L / (3 * E * I) + L / (k * G * t * w);
+  std::cout << "[straight strip, in-plane tip load] tip displacement against Timoshenko beam theory\n";
+  double last = 0;
+  for (auto [nl, nw] : {std::pair{12, 2}, std::pair{24, 4}, std::pair{48, 8}, std::pair{96, 16}}) {
+    last = twisted_beam(nl, nw, 0.0, "CTRIA3").second;
+    print_row("CTRIA3", std::to_string(nl) + "x" + std::to_string(nw) + "x2", ref, last);
+  }
+  EXPECT_NEAR(last, ref, 0.01 * ref) << "96x16x2 CTRIA3: flexrom " << last << ", reference " << ref;
 }
 
 // Simply supported square plate: ω_mn = π² (m²/a² + n²/b²) √(D/(ρh)), D = E h³ / (12 (1 − ν²)).

@@ -16,6 +16,7 @@ import sys
 PEER_LABEL = {
     "superlu": "scipy eigsh + SuperLU",
     "cholmod": "scipy eigsh + CHOLMOD",
+    "cholmod-amd": "scipy eigsh + CHOLMOD (AMD)",
     "cholmod-default": "scipy eigsh + CHOLMOD (default threads)",
 }
 

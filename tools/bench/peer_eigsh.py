@@ -10,6 +10,8 @@ Peers (each timed in its own subprocess, so that ru_maxrss is the peer's own pea
            the OpenBLAS copies bundled in the numpy/scipy wheels get 1 thread (CHOLMOD's system
            OpenBLAS keeps its default), since their spinning threads otherwise slow CHOLMOD's
            solves several-fold on 2 cores
+  cholmod-amd  the same with CHOLMOD's ordering fixed to AMD (no METIS trial; flexrom's choice on
+           flat-panel shells, so that the two factorizations are the same)
   cholmod-default  the same without touching any thread setting (what a user gets by default)
 
 stdout: a JSON list, one object per peer, with status "ok", "timeout", "out of memory",
@@ -144,19 +146,21 @@ def run_child(args):
         t0 = time.perf_counter()
         lam, phi = sla.eigsh(K, **eig_kwargs)
         wall = time.perf_counter() - t0
-    elif args.child in ("cholmod", "cholmod-default"):
+    elif args.child in ("cholmod", "cholmod-amd", "cholmod-default"):
         try:
             from sksparse.cholmod import cholesky
         except Exception as e:  # noqa: BLE001 - any import failure makes the peer unavailable
             res.update(status="unavailable", message=f"sksparse.cholmod: {type(e).__name__}: {e}")
             print(json.dumps(res))
             return 0
-        if args.child == "cholmod":
+        if args.child in ("cholmod", "cholmod-amd"):
             res["bundled_openblas_threads_set_to_1"] = limit_bundled_openblas(1)
         t0 = time.perf_counter()
         A = (K - sigma * M).tocsc()
         t1 = time.perf_counter()
-        factor = cholesky(A)
+        # cholmod-amd: AMD only, as flexrom's default chooses on flat-panel shell models; the
+        # plain call lets CHOLMOD try METIS as well when AMD's fill is high
+        factor = cholesky(A, ordering_method="amd") if args.child == "cholmod-amd" else cholesky(A)
         factor_time[0] = time.perf_counter() - t1
         res["shifted_matrix_seconds"] = t1 - t0
         del A

@@ -32,7 +32,7 @@ std::string ordering_name(int o) {
 // eigensolvers repeat hundreds of times). Measured on the 1M-DOF flat-panel wing box (2.2 DOFs
 // per group, in-plane and bending DOFs apart): nnz(L) AMD 275M, CHOLMOD's METIS 299M (and 12 s
 // of a 15.7 s analysis), grid-graph METIS 391M; AMD alone analyses in 3.4 s. On a solid block
-// (tests/core/factorization_test.cpp) grid-graph METIS has 0.64× AMD's nnz(L).
+// (tests/core/factorization_test.cpp, 20³ grids) grid-graph METIS has 0.80× AMD's nnz(L).
 cholmod_factor* analyze_default(cholmod_sparse& A, cholmod_common& c) {
   c.nmethods = 1;
   c.method[0].ordering = CHOLMOD_AMD;

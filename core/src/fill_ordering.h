@@ -1,11 +1,13 @@
 #pragma once
 // Fill-reducing ordering by METIS on the grid graph (private to core; used by factorization.cpp).
 //
-// A shell or beam model has six coupled DOFs per grid (three for solids): their columns of K
-// share one sparsity pattern. METIS on the DOF graph spends its time on 36 edges for every
-// grid-to-grid coupling; on the compressed graph (one vertex per group of DOFs with identical
-// columns) it sees one, and gives the same separators ~10× faster (measured on the 1M-DOF wing
-// box: CHOLMOD's own METIS ordering of the DOF graph took 12 s of a 15.7 s analysis).
+// A solid model has three coupled DOFs per grid (a curved shell six): their columns of K share
+// one sparsity pattern, and METIS on the compressed graph (one vertex per group of DOFs with
+// identical columns) partitions a graph 9 (36) times smaller. factorization.cpp uses it only
+// when the DOFs compress into groups of at least 2.5: on the flat-panel 1M-DOF wing box, whose
+// in-plane and bending DOFs have different columns, they compress 2.2× (448,603 groups) and
+// METIS there (5.3 s) gave nnz(L) 391M against AMD's 275M.
+
 #include <cholmod.h>
 
 #include <vector>

@@ -47,6 +47,16 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Resident set now (MB), from /proc/self/statm.
+double current_rss_mb() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return -1;
+  long pages = 0, resident = 0;
+  int got = std::fscanf(f, "%ld %ld", &pages, &resident);
+  std::fclose(f);
+  return got == 2 ? double(resident) * double(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0) : -1;
+}
+
 double peak_rss_mb() {
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
@@ -210,6 +220,7 @@ int main(int argc, char** argv) {
     double t_constraints = seconds_since(t0);
     double rss_assembled = peak_rss_mb();
     g = {};  // the g-set matrices are not needed by the solve
+    const double rss_before_modes = current_rss_mb();
 
     fc::ModalOptions mo;  // defaults, except the number of modes (EIGRL ND) and overrides
     const auto& cc = model.case_control;
@@ -325,6 +336,7 @@ int main(int argc, char** argv) {
     out += fmt::format("  \"export_seconds\": {:.6f},\n  \"h5\": {},\n", t_export, json_string(h5_path));
     out += fmt::format("  \"peak_rss_mb_after_read\": {:.1f},\n  \"peak_rss_mb_after_assembly\": {:.1f},\n", rss_read,
                        rss_assembled);
+    out += fmt::format("  \"rss_mb_before_modes\": {:.1f},\n", rss_before_modes);
     out += fmt::format("  \"peak_rss_mb_after_modes\": {:.1f},\n  \"peak_rss_mb\": {:.1f},\n", rss_solved,
                        peak_rss_mb());
     out += fmt::format("  \"eigenvalues\": {},\n", json_array(modes.eigenvalues));

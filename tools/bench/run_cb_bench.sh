@@ -9,12 +9,14 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 py="$root/.venv/bin/python"
-bin="$root/build/tools/bench/flexrom_bench_cb"
+build="${FLEXROM_BUILD:-build}"
+[[ "$build" = /* ]] || build="$root/$build"
+bin="$build/tools/bench/flexrom_bench_cb"
 work="${FLEXROM_BENCH_DIR:-/tmp/flexrom-bench}"
 size="${FLEXROM_BENCH_CB_SIZE:-200k}"
 timeout="${FLEXROM_BENCH_TIMEOUT:-1200}"
 [[ -x "$py" ]] || { echo "run_cb_bench: $py missing; run tools/setup.sh first" >&2; exit 1; }
-[[ -x "$bin" ]] || { echo "run_cb_bench: $bin missing; run tools/build.sh first" >&2; exit 1; }
+[[ -x "$bin" ]] || { echo "run_cb_bench: $bin missing; run tools/build.sh first (or set FLEXROM_BUILD)" >&2; exit 1; }
 mkdir -p "$work"
 deck="$work/cb_panel_$size.bdf"
 python3 "$here/cb_panel.py" "$deck" --size "$size"

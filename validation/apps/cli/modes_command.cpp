@@ -77,16 +77,18 @@ int report_modes(const Common& c, const ModesResult& r) {
     j["operator_solves"] = s.operator_solves;
     j["block_solves"] = s.block_solves;
     j["method"] = s.method;
+    j["factor_nonzeros"] = s.factor_nonzeros;
+    j["factor_ordering"] = s.ordering;
     if (r.autospc) j["autospc_dofs"] = r.autospc;
     std::cout << j.dump(2) << "\n";
     return 0;
   }
   say(c, fmt::format("{}: {}\n", r.source, r.constraints));
   say(c, fmt::format("{} modes by {} (shift {:.4g}, {} steps, {} right-hand sides in {} block solves; "
-                     "factorization {:.3f} s, solves {:.3f} s, rest {:.3f} s)\n", modes.size(), s.method,
-                     s.shift, s.iterations, s.operator_solves, s.block_solves,
-                     s.factor_seconds, s.operator_seconds,
-                     s.solve_seconds - s.operator_seconds));
+                     "factorization {:.3f} s ({} ordering, {:.4g} million nonzeros), solves {:.3f} s, "
+                     "rest {:.3f} s)\n", modes.size(), s.method, s.shift, s.iterations, s.operator_solves,
+                     s.block_solves, s.factor_seconds, s.ordering.empty() ? "no" : s.ordering,
+                     1e-6 * double(s.factor_nonzeros), s.operator_seconds, s.solve_seconds - s.operator_seconds));
   say(c, "  mode      frequency [Hz]     eigenvalue      residual\n");
   for (long i = 0; i < modes.size(); ++i)
     say(c, fmt::format("  {:4d}  {:18.6f}  {:14.6e}  {:10.2e}\n", i + 1, modes.frequencies_hz[i],

@@ -13,8 +13,9 @@ struct FactorizationOptions {
   enum class Backend { Cholmod, Eigen };
   Backend backend = Backend::Cholmod;
   bool supernodal = true;  // CHOLMOD_SUPERNODAL (else simplicial)
-  // Fill-reducing ordering: CHOLMOD's default tries AMD and, when AMD's fill is high, METIS,
-  // keeping the better; the others force one method.
+  // Fill-reducing ordering. Default: AMD, and METIS nested dissection on the grid graph as well
+  // when AMD's factor is costly and the DOFs compress into whole grids, keeping the factor with
+  // fewer nonzeros (factorization.cpp). The others force one of CHOLMOD's own methods.
   enum class Ordering { Default, AMD, METIS, NESDIS };
   Ordering ordering = Ordering::Default;
   // Solves with the supernodal factor: split over the elimination tree on this many threads

@@ -215,8 +215,8 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
   // block solves, b = 32 8, b = 48 7; on the 50k wing box, whose panel modes cluster above the
   // fourth mode, b = 16, 24, 32 took 18, 15, 13 with a basis of 10 blocks (16 with 6 blocks
   // at b = 24). Capped at 48: wider blocks cost more than they save.
-  // Large models: the basis (10 blocks and the newest) and the four work blocks, 15 b n doubles,
-  // are kept within 2 GB, which narrows the block (at most 16 at 1M DOFs). Measured for 20 modes
+  // Large models: the basis (10 blocks and the newest), the three work blocks and the solve's
+  // transposed copy of its right-hand sides, 15 b n doubles, are kept within 2 GB, which narrows the block (at most 16 at 1M DOFs). Measured for 20 modes
   // on the 1M-DOF wing box: b = 12, 16, 24 took 264, 304, 360 right-hand sides in 22, 19, 15
   // block solves, 66.0, 57.6, 63.1 s and peaks of 5.98, 6.43, 7.34 GB.
   long b = o.block_size > 0 ? o.block_size : std::min<long>(nev + std::max<long>(4, nev / 5), 48);
@@ -248,9 +248,10 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
     r.vector_solves += c;
   };
 
-  // The basis, and the work blocks: MB = M Q_newest, U (the block being built), MU = M U, W.
+  // The basis, and the work blocks: MB = M Q_newest (scratch inside extend, where it is not read),
+  // U (the block being built), MU = M U.
   Mat Q(n, cap), H = Mat::Zero(cap, cap);
-  Mat MB(n, b), U(n, b), MU(n, b), W(n, b);
+  Mat MB(n, b), U(n, b), MU(n, b);
   long q = 0, qn = 0;
   long p0 = 0;  // the block before the newest starts at column p0 (its coupling H_{q:qn, p0:q})
 
@@ -281,7 +282,7 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
     for (long i = 0; i < c_in; ++i) ref = std::max(ref, before[i]);
     bool again = false;
     for (long i = 0; i < c_in; ++i) again = again || after[i] < 0.25 * before[i];
-    R = orthonormalize_block(U, MU, W, c, 1e-2 * eps * eps * ref);
+    R = orthonormalize_block(U, MU, MB, c, 1e-2 * eps * eps * ref);  // MB: scratch until the end
     // A Gram-matrix normalization leaves an error of about ε κ(R)² in Uᵀ M U: redo it (and the
     // projection) when κ(R) > 100.
     if (R.rows() > 0) {
@@ -298,7 +299,7 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
       }
       // U was M-normalized: a direction the second pass shrinks below 1e-3 was mostly round-off
       // along Q, and is dropped.
-      Mat R2 = orthonormalize_block(U, MU, W, c, 1e-6);
+      Mat R2 = orthonormalize_block(U, MU, MB, c, 1e-6);
       R = R2 * R;
       ++r.second_passes;
     }

@@ -24,6 +24,17 @@ std::string ordering_name(int o) {
   }
 }
 
+// A is compressed and holds only its lower triangle, rows sorted within each column.
+bool lower_only(const SparseMatrix& A) {
+  if (!A.isCompressed()) return false;
+  const long* p = A.outerIndexPtr();
+  const long* i = A.innerIndexPtr();
+  for (long j = 0; j < A.cols(); ++j)
+    for (long k = p[j]; k < p[j + 1]; ++k)
+      if (i[k] < j || (k > p[j] && i[k] <= i[k - 1])) return false;
+  return true;
+}
+
 // The default ordering: AMD, and METIS nested dissection as well when AMD's factor is costly
 // (flops/nnz(L) ≥ 500 and nnz(L)/nnz(tril A) ≥ 5, CHOLMOD's own criterion for trying METIS)
 // and the DOFs compress into groups of at least 2.5 identical columns (whole grids: solids,
@@ -89,17 +100,23 @@ FactorizationSummary Factorization::factorize(const SparseMatrix& A, const Facto
     s.ok = impl_->eigen.info() == Eigen::Success;
     if (!s.ok) s.message = "Eigen SimplicialLLT: matrix is not positive definite";
   } else {
-    // Lower triangle, compressed, as a CHOLMOD view (stype = -1).
-    SparseMatrix lower = A.triangularView<Eigen::Lower>();
-    lower.makeCompressed();
+    // Lower triangle, compressed, as a CHOLMOD view (stype = -1); read in place when A is one.
+    SparseMatrix copy;
+    const bool in_place = lower_only(A);
+    if (!in_place) {
+      copy = A.triangularView<Eigen::Lower>();
+      copy.makeCompressed();
+    }
+    const SparseMatrix& lower = in_place ? A : copy;
     cholmod_sparse cs;
     std::memset(&cs, 0, sizeof(cs));
     cs.nrow = static_cast<size_t>(lower.rows());
     cs.ncol = static_cast<size_t>(lower.cols());
     cs.nzmax = static_cast<size_t>(lower.nonZeros());
-    cs.p = lower.outerIndexPtr();
-    cs.i = lower.innerIndexPtr();
-    cs.x = lower.valuePtr();
+    // CHOLMOD reads A without writing to it.
+    cs.p = const_cast<long*>(lower.outerIndexPtr());
+    cs.i = const_cast<long*>(lower.innerIndexPtr());
+    cs.x = const_cast<double*>(lower.valuePtr());
     cs.stype = -1;
     cs.itype = CHOLMOD_LONG;
     cs.xtype = CHOLMOD_REAL;

@@ -149,6 +149,45 @@ void lanczos_modes(const Factorization& factor, const SparseMatrix& M, long nev,
 
 }  // namespace
 
+namespace {
+// The lower triangle of K − σM (CSC, rows sorted), merged column by column from K and M without
+// forming the full matrix (which at 1M DOFs is 0.7 GB next to the 0.36 GB that CHOLMOD reads).
+SparseMatrix shifted_lower(const SparseMatrix& K, const SparseMatrix& M, double sigma) {
+  if (!K.isCompressed() || !M.isCompressed()) return SparseMatrix(SparseMatrix(K - sigma * M).triangularView<Eigen::Lower>());
+  const long n = K.cols();
+  const long *kp = K.outerIndexPtr(), *ki = K.innerIndexPtr(), *mp = M.outerIndexPtr(), *mi = M.innerIndexPtr();
+  const double *kx = K.valuePtr(), *mx = M.valuePtr();
+  long bound = 0;
+  for (long j = 0; j < n; ++j) {
+    for (long a = kp[j]; a < kp[j + 1]; ++a) bound += ki[a] >= j;
+    for (long b = mp[j]; b < mp[j + 1]; ++b) bound += mi[b] >= j;
+  }
+  SparseMatrix A(n, n);
+  A.resizeNonZeros(bound);
+  long* ap = A.outerIndexPtr();
+  long* ai = A.innerIndexPtr();
+  double* ax = A.valuePtr();
+  long nz = 0;
+  for (long j = 0; j < n; ++j) {
+    ap[j] = nz;
+    long a = kp[j], b = mp[j];
+    while (a < kp[j + 1] && ki[a] < j) ++a;
+    while (b < mp[j + 1] && mi[b] < j) ++b;
+    while (a < kp[j + 1] || b < mp[j + 1]) {
+      const long r = b >= mp[j + 1] || (a < kp[j + 1] && ki[a] < mi[b]) ? ki[a] : mi[b];
+      double v = 0;
+      if (a < kp[j + 1] && ki[a] == r) v += kx[a++];
+      if (b < mp[j + 1] && mi[b] == r) v -= sigma * mx[b++];
+      ai[nz] = r;
+      ax[nz++] = v;
+    }
+  }
+  ap[n] = nz;
+  A.resizeNonZeros(nz);
+  return A;
+}
+}  // namespace
+
 ModalSummary ModalSolver::solve(const SparseMatrix& K, const SparseMatrix& M, Modes& modes) const {
   auto t0 = std::chrono::steady_clock::now();
   ModalSummary s;
@@ -163,7 +202,7 @@ ModalSummary ModalSolver::solve(const SparseMatrix& K, const SparseMatrix& M, Mo
     dense_modes(K, M, options_.n_modes, s, modes);
   } else {
     Factorization factor;
-    FactorizationSummary fs = factor.factorize(SparseMatrix(K - s.shift * M), options_.factorization);
+    FactorizationSummary fs = factor.factorize(shifted_lower(K, M, s.shift), options_.factorization);
     s.factor_seconds = fs.seconds;
     s.analyze_seconds = fs.analyze_seconds;
     s.factor_nonzeros = fs.factor_nonzeros;

@@ -22,7 +22,7 @@
 // ‖(K − σM) r‖/θ to ‖M r‖/θ² (r = A x − θ x).
 // Each step: one block solve, two or three products with M, one block classical Gram–Schmidt
 // pass against all of Q after the recurrence terms (a second one when the first cancelled).
-// Memory: Q, n × (basis + b) doubles, and four n × b work blocks, allocated once (a fresh
+// Memory: Q, n × (basis + b) doubles, and three n × b work blocks, allocated once (a fresh
 // allocation of this size is mapped and zero-filled page by page by the kernel on every use).
 #include <Eigen/Dense>
 #include <functional>

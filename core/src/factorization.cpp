@@ -108,21 +108,8 @@ FactorizationSummary Factorization::factorize(const SparseMatrix& A, const Facto
       copy.makeCompressed();
     }
     const SparseMatrix& lower = in_place ? A : copy;
-    cholmod_sparse cs;
-    std::memset(&cs, 0, sizeof(cs));
-    cs.nrow = static_cast<size_t>(lower.rows());
-    cs.ncol = static_cast<size_t>(lower.cols());
-    cs.nzmax = static_cast<size_t>(lower.nonZeros());
-    // CHOLMOD reads A without writing to it.
-    cs.p = const_cast<long*>(lower.outerIndexPtr());
-    cs.i = const_cast<long*>(lower.innerIndexPtr());
-    cs.x = const_cast<double*>(lower.valuePtr());
-    cs.stype = -1;
-    cs.itype = CHOLMOD_LONG;
-    cs.xtype = CHOLMOD_REAL;
-    cs.dtype = CHOLMOD_DOUBLE;
-    cs.sorted = 1;
-    cs.packed = 1;
+    cholmod_sparse cs = detail::lower_csc_view(lower.rows(), lower.nonZeros(), lower.outerIndexPtr(),
+                                               lower.innerIndexPtr(), lower.valuePtr());
     cholmod_common& c = impl_->common;
     c.supernodal = o.supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
     c.final_ll = 1;

@@ -4,6 +4,23 @@
 
 namespace flexrom::core::detail {
 
+cholmod_sparse lower_csc_view(long n, long nnz, const long* p, const long* i, const double* x) {
+  cholmod_sparse a;
+  std::memset(&a, 0, sizeof(a));
+  a.nrow = a.ncol = static_cast<size_t>(n);
+  a.nzmax = static_cast<size_t>(nnz);
+  a.p = const_cast<long*>(p);
+  a.i = const_cast<long*>(i);
+  a.x = const_cast<double*>(x);
+  a.stype = -1;
+  a.itype = CHOLMOD_LONG;
+  a.xtype = x ? CHOLMOD_REAL : CHOLMOD_PATTERN;
+  a.dtype = CHOLMOD_DOUBLE;
+  a.sorted = 1;
+  a.packed = 1;
+  return a;
+}
+
 std::vector<long> supervariables(const cholmod_sparse& lower) {
   const long n = long(lower.ncol);
   const long* p = static_cast<const long*>(lower.p);
@@ -43,18 +60,7 @@ std::vector<long> grid_graph_metis(const cholmod_sparse& lower, cholmod_common& 
     }
     gp[size_t(g + 1)] = long(gi.size());
   }
-  cholmod_sparse cg;
-  std::memset(&cg, 0, sizeof(cg));
-  cg.nrow = cg.ncol = size_t(ng);
-  cg.nzmax = gi.size();
-  cg.p = gp.data();
-  cg.i = gi.data();
-  cg.stype = -1;
-  cg.itype = CHOLMOD_LONG;
-  cg.xtype = CHOLMOD_PATTERN;
-  cg.dtype = CHOLMOD_DOUBLE;
-  cg.sorted = 1;
-  cg.packed = 1;
+  cholmod_sparse cg = lower_csc_view(ng, long(gi.size()), gp.data(), gi.data(), nullptr);
   std::vector<long> gperm(static_cast<size_t>(ng));
   if (!cholmod_l_metis(&cg, nullptr, 0, 1, gperm.data(), &c)) return {};
 

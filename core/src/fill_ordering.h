@@ -1,5 +1,6 @@
 #pragma once
-// Fill-reducing ordering by METIS on the grid graph (private to core; used by factorization.cpp).
+// CHOLMOD views of Eigen matrices, and the fill-reducing ordering by METIS on the grid graph
+// (private to core; used by factorization.cpp).
 //
 // A solid model has three coupled DOFs per grid (a curved shell six): their columns of K share
 // one sparsity pattern, and METIS on the compressed graph (one vertex per group of DOFs with
@@ -13,6 +14,10 @@
 #include <vector>
 
 namespace flexrom::core::detail {
+
+// A CHOLMOD header over a lower triangle in compressed columns (rows sorted, long indices) that
+// the caller owns; x = nullptr gives a pattern. CHOLMOD reads it without writing to it.
+cholmod_sparse lower_csc_view(long n, long nnz, const long* p, const long* i, const double* x);
 
 // Groups of consecutive DOFs with identical columns, read from the lower triangle (CSC, rows
 // sorted): j and j+1 belong together when column j is {j} ∪ column j+1. Returns the first

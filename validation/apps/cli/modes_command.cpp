@@ -85,10 +85,12 @@ int report_modes(const Common& c, const ModesResult& r) {
   }
   say(c, fmt::format("{}: {}\n", r.source, r.constraints));
   say(c, fmt::format("{} modes by {} (shift {:.4g}, {} steps, {} right-hand sides in {} block solves; "
-                     "factorization {:.3f} s ({} ordering, {:.4g} million nonzeros), solves {:.3f} s, "
-                     "rest {:.3f} s)\n", modes.size(), s.method, s.shift, s.iterations, s.operator_solves,
-                     s.block_solves, s.factor_seconds, s.ordering.empty() ? "no" : s.ordering,
-                     1e-6 * double(s.factor_nonzeros), s.operator_seconds, s.solve_seconds - s.operator_seconds));
+                     "factorization {:.3f} s ({} ordering, {} nonzeros), solves {:.3f} s, rest {:.3f} s)\n",
+                     modes.size(), s.method, s.shift, s.iterations, s.operator_solves, s.block_solves,
+                     s.factor_seconds, s.ordering.empty() ? "no" : s.ordering,
+                     s.factor_nonzeros < 1000000 ? fmt::format("{}", s.factor_nonzeros)
+                                                 : fmt::format("{:.1f} million", 1e-6 * double(s.factor_nonzeros)),
+                     s.operator_seconds, s.solve_seconds - s.operator_seconds));
   say(c, "  mode      frequency [Hz]     eigenvalue      residual\n");
   for (long i = 0; i < modes.size(); ++i)
     say(c, fmt::format("  {:4d}  {:18.6f}  {:14.6e}  {:10.2e}\n", i + 1, modes.frequencies_hz[i],

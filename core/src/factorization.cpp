@@ -51,8 +51,9 @@ cholmod_factor* analyze_default(cholmod_sparse& A, cholmod_common& c) {
   if (!L) return nullptr;
   const double lnz = c.lnz, fl = c.fl, anz = double(A.nzmax);
   if (!(fl / lnz >= 500 && lnz / anz >= 5)) return L;
-  if (double(A.ncol) < 2.5 * double(detail::supervariables(A).size() - 1)) return L;
-  std::vector<long> perm = detail::grid_graph_metis(A, c);
+  const std::vector<long> groups = detail::supervariables(A);
+  if (double(A.ncol) < 2.5 * double(groups.size() - 1)) return L;
+  std::vector<long> perm = detail::grid_graph_metis(A, groups, c);
   if (perm.empty()) return L;
   c.method[0].ordering = CHOLMOD_GIVEN;
   cholmod_factor* Lm = cholmod_l_analyze_p(&A, perm.data(), nullptr, 0, &c);

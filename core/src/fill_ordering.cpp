@@ -37,11 +37,11 @@ std::vector<long> supervariables(const cholmod_sparse& lower) {
   return first;
 }
 
-std::vector<long> grid_graph_metis(const cholmod_sparse& lower, cholmod_common& c) {
+std::vector<long> grid_graph_metis(const cholmod_sparse& lower, const std::vector<long>& first,
+                                   cholmod_common& c) {
   const long n = long(lower.ncol);
   const long* p = static_cast<const long*>(lower.p);
   const long* i = static_cast<const long*>(lower.i);
-  std::vector<long> first = supervariables(lower);
   const long ng = long(first.size()) - 1;
   std::vector<long> group(static_cast<size_t>(n));
   for (long g = 0; g < ng; ++g)

@@ -25,7 +25,9 @@ cholmod_sparse lower_csc_view(long n, long nnz, const long* p, const long* i, co
 std::vector<long> supervariables(const cholmod_sparse& lower);
 
 // The DOF permutation (new → old, as CHOLMOD's Perm) from METIS nested dissection of the
-// compressed graph, each group's DOFs kept together in their order. Empty if METIS failed.
-std::vector<long> grid_graph_metis(const cholmod_sparse& lower, cholmod_common& common);
+// graph compressed by `first` (supervariables()), each group's DOFs kept together in their
+// order. Empty if METIS failed.
+std::vector<long> grid_graph_metis(const cholmod_sparse& lower, const std::vector<long>& first,
+                                   cholmod_common& common);
 
 }  // namespace flexrom::core::detail

@@ -147,9 +147,6 @@ void lanczos_modes(const Factorization& factor, const SparseMatrix& M, long nev,
   modes.shapes = eigs.eigenvectors();
 }
 
-}  // namespace
-
-namespace {
 // The lower triangle of K − σM (CSC, rows sorted), merged column by column from K and M without
 // forming the full matrix (which at 1M DOFs is 0.7 GB next to the 0.36 GB that CHOLMOD reads).
 SparseMatrix shifted_lower(const SparseMatrix& K, const SparseMatrix& M, double sigma) {
@@ -204,10 +201,7 @@ ModalSummary ModalSolver::solve(const SparseMatrix& K, const SparseMatrix& M, Mo
     Factorization factor;
     FactorizationSummary fs = factor.factorize(shifted_lower(K, M, s.shift), options_.factorization);
     s.factor_seconds = fs.seconds;
-    s.analyze_seconds = fs.analyze_seconds;
-    s.factor_nonzeros = fs.factor_nonzeros;
-    s.factor_flops = fs.factor_flops;
-    s.ordering = fs.ordering;
+    s.factorization = fs;
     if (!fs.ok) {
       s.failed_dof = fs.failed_column;
       s.message = fmt::format(fmt::runtime(kNotPositive), s.shift);

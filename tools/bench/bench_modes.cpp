@@ -312,9 +312,10 @@ int main(int argc, char** argv) {
     out += fmt::format("  \"modes_seconds\": {:.6f},\n", t_modes);
     out += fmt::format("  \"factor_seconds\": {:.6f},\n  \"solve_seconds\": {:.6f},\n", s.factor_seconds,
                        s.solve_seconds);
-    out += fmt::format("  \"analyze_seconds\": {:.6f},\n", s.analyze_seconds);
+    const fc::FactorizationSummary& fs = s.factorization;
+    out += fmt::format("  \"analyze_seconds\": {:.6f},\n", fs.analyze_seconds);
     out += fmt::format("  \"ordering\": {},\n  \"factor_nonzeros\": {},\n  \"factor_gflop\": {:.3f},\n",
-                       json_string(s.ordering), s.factor_nonzeros, s.factor_flops * 1e-9);
+                       json_string(fs.ordering), fs.factor_nonzeros, fs.factor_flops * 1e-9);
     out += fmt::format("  \"method_requested\": {},\n  \"method\": {},\n", json_string(method),
                        json_string(method_name(s)));
     out += fmt::format("  \"iterations\": {},\n  \"operator_solves\": {},\n", s.iterations, s.operator_solves);

@@ -77,19 +77,20 @@ int report_modes(const Common& c, const ModesResult& r) {
     j["operator_solves"] = s.operator_solves;
     j["block_solves"] = s.block_solves;
     j["method"] = s.method;
-    j["factor_nonzeros"] = s.factor_nonzeros;
-    j["factor_ordering"] = s.ordering;
+    j["factor_nonzeros"] = s.factorization.factor_nonzeros;
+    j["factor_ordering"] = s.factorization.ordering;
     if (r.autospc) j["autospc_dofs"] = r.autospc;
     std::cout << j.dump(2) << "\n";
     return 0;
   }
   say(c, fmt::format("{}: {}\n", r.source, r.constraints));
+  const core::FactorizationSummary& f = s.factorization;
   say(c, fmt::format("{} modes by {} (shift {:.4g}, {} steps, {} right-hand sides in {} block solves; "
                      "factorization {:.3f} s ({} ordering, {} nonzeros), solves {:.3f} s, rest {:.3f} s)\n",
                      modes.size(), s.method, s.shift, s.iterations, s.operator_solves, s.block_solves,
-                     s.factor_seconds, s.ordering.empty() ? "no" : s.ordering,
-                     s.factor_nonzeros < 1000000 ? fmt::format("{}", s.factor_nonzeros)
-                                                 : fmt::format("{:.1f} million", 1e-6 * double(s.factor_nonzeros)),
+                     s.factor_seconds, f.ordering.empty() ? "no" : f.ordering,
+                     f.factor_nonzeros < 1000000 ? fmt::format("{}", f.factor_nonzeros)
+                                                 : fmt::format("{:.1f} million", 1e-6 * double(f.factor_nonzeros)),
                      s.operator_seconds, s.solve_seconds - s.operator_seconds));
   say(c, "  mode      frequency [Hz]     eigenvalue      residual\n");
   for (long i = 0; i < modes.size(); ++i)

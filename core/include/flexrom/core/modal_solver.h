@@ -53,10 +53,7 @@ struct ModalSummary {
   long second_passes = 0;                    // BlockKrylov: steps that reorthogonalized twice
   std::string method;
   double factor_seconds = 0;   // factorization of K − σM
-  double analyze_seconds = 0;  // of which its ordering and symbolic analysis
-  long factor_nonzeros = 0;    // nonzeros of its Cholesky factor
-  double factor_flops = 0;     // and the flops of the factorization
-  std::string ordering;        // fill-reducing ordering CHOLMOD used
+  FactorizationSummary factorization;  // its ordering, nnz(L), flops, analysis time
   double operator_seconds = 0; // inside the (block) solves with the factor
   double multiply_seconds = 0; // BlockKrylov: products with M
   double basis_seconds = 0;    // BlockKrylov: dense basis work (Gram–Schmidt, Rayleigh–Ritz, Ritz vectors)

@@ -16,6 +16,7 @@ add_library(flexrom_core
   src/factorization.cpp
   src/fill_ordering.cpp
   src/supernodal_solve.cpp
+  src/first_touch.cpp
   src/block_krylov.cpp
   src/modal_solver.cpp
   src/static_solver.cpp

@@ -16,6 +16,7 @@ ModalAnalysis run_modes(const Model& model, const ModalAnalysisOptions& options)
   ConstraintOptions co;
   co.spc_set = options.spc_set ? options.spc_set : case_spc(model);
   a.reduced = apply_constraints(model, a.g, co);
+  release(a.g.K);  // the a-set K is in `reduced`; g.M stays for the mass properties
   ModalOptions mo = options.solver;
   const CaseControl& cc = model.case_control;
   std::optional<int> method = cc.subcases.empty() ? cc.global.integer("METHOD") : cc.subcases.front().integer("METHOD");

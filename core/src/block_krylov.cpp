@@ -1,5 +1,7 @@
 #include "flexrom/core/block_krylov.h"
 
+#include "first_touch.h"
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <algorithm>
@@ -252,6 +254,7 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
   // U (the block being built), MU = M U.
   Mat Q(n, cap), H = Mat::Zero(cap, cap);
   Mat MB(n, b), U(n, b), MU(n, b);
+  detail::parallel_zero(Q.data(), sizeof(double) * size_t(Q.size()));  // first touch (first_touch.h)
   long q = 0, qn = 0;
   long p0 = 0;  // the block before the newest starts at column p0 (its coupling H_{q:qn, p0:q})
 
@@ -319,13 +322,15 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
     const long f = std::min<long>(std::max<long>(1, o.start_factor) * b, cap);
     std::mt19937_64 rng(o.seed);
     std::normal_distribution<double> normal;
-    Mat V(n, f), MV(n, f);
-    for (long i = 0; i < V.size(); ++i) V.data()[i] = normal(rng);
-    spmm(V, f, MV);
     long c = f;
-    if (f == b) {
-      solve(MV, f, U);
+    if (f == b) {  // V and M V in the work blocks MU and MB (U = A V comes next)
+      for (long i = 0; i < n * f; ++i) MU.data()[i] = normal(rng);
+      spmm(MU, f, MB);
+      solve(MB, f, U);
     } else {
+      Mat V(n, f), MV(n, f);
+      for (long i = 0; i < V.size(); ++i) V.data()[i] = normal(rng);
+      spmm(V, f, MV);
       solve(MV, f, V);  // V ← A V
       auto t0 = Clock::now();
       Mat& Uf = V;

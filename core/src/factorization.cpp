@@ -1,6 +1,7 @@
 #include "flexrom/core/factorization.h"
 
 #include "fill_ordering.h"
+#include "first_touch.h"
 #include "supernodal_solve.h"
 
 #include <cholmod.h>
@@ -78,6 +79,7 @@ struct Factorization::Impl {
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double, Eigen::ColMajor, long>> eigen;
   std::unique_ptr<detail::SupernodalSolver> solver;  // parallel solves with the supernodal L
   Impl() {
+    detail::use_parallel_first_touch_in_cholmod();  // the factor's pages (first_touch.h)
     cholmod_l_start(&common);
     common.print = 0;  // failures are reported through FactorizationSummary, not stderr
     common.error_handler = nullptr;

@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 
@@ -150,6 +151,8 @@ SupernodalSolver::SupernodalSolver(const cholmod_factor& L, int threads) : L_(L)
     top_.push_back(s);
     for (long k = super_[s]; k < super_[s + 1]; ++k) top_index_[size_t(k)] = top_cols_++;
   }
+  top_buffers_.resize(size_t(threads_));
+  work_buffers_.resize(size_t(threads_));
 }
 
 // L y = b for supernode s (see the header); updates of top columns go to `top` when given.
@@ -186,25 +189,27 @@ void SupernodalSolver::backward(long s, double* Y, long nrhs, double* work) cons
 
 void SupernodalSolver::solve(const double* b, double* x, long nrhs) const {
   if (nrhs <= 0) return;
+  std::lock_guard<std::mutex> lock(mutex_);  // one solve at a time: the buffers are shared
   const long n = n_;
-  std::vector<double> Y(static_cast<size_t>(n * nrhs));
+  const int T = threads_;
+  const long nwork = std::max<long>(max_off_, 1) * nrhs;
+  double* Y = y_.data(size_t(n * nrhs));
   // Y(:, i) = b(P(i), :): permuted and transposed.
   for (long i = 0; i < n; ++i) {
     const long src = perm_ ? perm_[i] : i;
-    for (long c = 0; c < nrhs; ++c) Y[size_t(i * nrhs + c)] = b[src + c * n];
+    for (long c = 0; c < nrhs; ++c) Y[i * nrhs + c] = b[src + c * n];
   }
-  const long nwork = std::max<long>(max_off_, 1) * nrhs;
-  const int T = threads_;
 
   // Forward: the subtrees in parallel, then the top.
   if (T > 1) {
-    std::vector<std::vector<double>> top(size_t(T), std::vector<double>(size_t(top_cols_ * nrhs), 0.0));
     {
       SequentialBlas sequential;
       auto run = [&](int t) {
-        std::vector<double> work(static_cast<size_t>(nwork));
+        double* top = top_buffers_[size_t(t)].data(size_t(top_cols_ * nrhs));
+        std::fill_n(top, top_cols_ * nrhs, 0.0);
+        double* work = work_buffers_[size_t(t)].data(size_t(nwork));
         for (auto [a, z] : ranges_[size_t(t)])
-          for (long s = a; s <= z; ++s) forward(s, Y.data(), top[size_t(t)].data(), nrhs, work.data());
+          for (long s = a; s <= z; ++s) forward(s, Y, top, nrhs, work);
       };
       std::vector<std::thread> pool;
       for (int t = 1; t < T; ++t) pool.emplace_back(run, t);
@@ -213,25 +218,25 @@ void SupernodalSolver::solve(const double* b, double* x, long nrhs) const {
     }
     for (long s : top_)
       for (long k = super_[s]; k < super_[s + 1]; ++k) {
-        double* y = Y.data() + k * nrhs;
+        double* y = Y + k * nrhs;
         for (int t = 0; t < T; ++t) {
-          const double* u = top[size_t(t)].data() + top_index_[size_t(k)] * nrhs;
+          const double* u = top_buffers_[size_t(t)].data(0) + top_index_[size_t(k)] * nrhs;
           for (long c = 0; c < nrhs; ++c) y[c] += u[c];
         }
       }
   }
-  std::vector<double> work(static_cast<size_t>(nwork));
-  for (long s : top_) forward(s, Y.data(), nullptr, nrhs, work.data());
+  double* work = work_buffers_[0].data(size_t(nwork));
+  for (long s : top_) forward(s, Y, nullptr, nrhs, work);
 
   // Backward: the top, then the subtrees in parallel.
-  for (auto it = top_.rbegin(); it != top_.rend(); ++it) backward(*it, Y.data(), nrhs, work.data());
+  for (auto it = top_.rbegin(); it != top_.rend(); ++it) backward(*it, Y, nrhs, work);
   if (T > 1) {
     SequentialBlas sequential;
     auto run = [&](int t) {
-      std::vector<double> w(static_cast<size_t>(nwork));
+      double* w = work_buffers_[size_t(t)].data(size_t(nwork));
       const auto& rs = ranges_[size_t(t)];
       for (auto r = rs.rbegin(); r != rs.rend(); ++r)
-        for (long s = r->second; s >= r->first; --s) backward(s, Y.data(), nrhs, w.data());
+        for (long s = r->second; s >= r->first; --s) backward(s, Y, nrhs, w);
     };
     std::vector<std::thread> pool;
     for (int t = 1; t < T; ++t) pool.emplace_back(run, t);
@@ -240,7 +245,7 @@ void SupernodalSolver::solve(const double* b, double* x, long nrhs) const {
   }
   for (long i = 0; i < n; ++i) {
     const long dst = perm_ ? perm_[i] : i;
-    for (long c = 0; c < nrhs; ++c) x[dst + c * n] = Y[size_t(i * nrhs + c)];
+    for (long c = 0; c < nrhs; ++c) x[dst + c * n] = Y[i * nrhs + c];
   }
 }
 

@@ -23,7 +23,10 @@
 // The backward sweep writes only its own columns and reads ancestors, which are final.
 #include <cholmod.h>
 
+#include <mutex>
 #include <vector>
+
+#include "first_touch.h"
 
 namespace flexrom::core::detail {
 
@@ -31,7 +34,10 @@ class SupernodalSolver {
  public:
   // L: a supernodal LLᵀ factor (is_super, is_ll, CHOLMOD_LONG), kept by the caller.
   explicit SupernodalSolver(const cholmod_factor& L, int threads = 0);
-  // x = A⁻¹ b for ncols right-hand sides, column-major n × ncols; b and x may alias.
+  // x = A⁻¹ b for ncols right-hand sides, column-major n × ncols; b and x may alias. The
+  // transposed right-hand sides and the per-thread buffers are kept from call to call (an
+  // eigensolver makes hundreds of calls; at 1M DOFs and 16 columns Y alone is 128 MB of fresh
+  // pages otherwise, first_touch.h); concurrent calls on one solver run one after the other.
   void solve(const double* b, double* x, long ncols) const;
   int threads() const { return threads_; }
 
@@ -50,6 +56,9 @@ class SupernodalSolver {
   std::vector<long> top_;
   std::vector<long> top_index_;
   long top_cols_ = 0;
+  mutable std::mutex mutex_;
+  mutable Scratch y_;                                        // Y, n × nrhs
+  mutable std::vector<Scratch> top_buffers_, work_buffers_;  // one of each per thread
 };
 
 }  // namespace flexrom::core::detail

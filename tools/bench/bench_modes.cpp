@@ -219,7 +219,8 @@ int main(int argc, char** argv) {
     fc::ReducedSystem r = fc::apply_constraints(model, g, co);
     double t_constraints = seconds_since(t0);
     double rss_assembled = peak_rss_mb();
-    g = {};  // the g-set matrices are not needed by the solve
+    fc::release(g.K);  // the g-set matrices are not needed by the solve
+    fc::release(g.M);
     const double rss_before_modes = current_rss_mb();
 
     fc::ModalOptions mo;  // defaults, except the number of modes (EIGRL ND) and overrides

@@ -18,7 +18,7 @@ struct ModalAnalysisOptions {
 };
 
 struct ModalAnalysis {
-  StructuralMatrices g;
+  StructuralMatrices g;      // g-set; K is released before the eigensolution (the a-set K is in reduced)
   ReducedSystem reduced;
   Modes modes;               // a-set shapes
   Eigen::MatrixXd shapes_g;  // g-set shapes

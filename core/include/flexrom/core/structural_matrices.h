@@ -41,6 +41,10 @@ struct StructuralMatrices {
 
 StructuralMatrices assemble(const Model& model);
 
+// Frees A's storage. Eigen 3.4's SparseMatrix has no move assignment: `A = {}` copies an empty
+// matrix into A and keeps the allocation (at 1M DOFs the g-set K is 0.7 GB).
+inline void release(SparseMatrix& A) { SparseMatrix().swap(A); }
+
 // Displacement directions (columns) of a grid, in basic.
 Eigen::Matrix3d grid_axes(const Model& model, const Grid& g);
 

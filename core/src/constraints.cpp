@@ -163,6 +163,38 @@ void rbe3_equations(const Model& model, const DofMap& gset, Equations& eq) {
   }
 }
 
+// A(sel, sel) for a selection of DOFs (a_of: g index → a index, −1 when not kept; increasing
+// over the kept ones), in one pass over A: Tᵀ A T when T only selects (no rigid elements), which
+// the sparse products take 9-12 s to form for the 1M-DOF wing box (45M nonzeros).
+SparseMatrix select_rows_and_columns(const SparseMatrix& A, const std::vector<long>& a_of, long na) {
+  const long* outer = A.outerIndexPtr();
+  const long* inner = A.innerIndexPtr();
+  const double* value = A.valuePtr();
+  auto nnz_of = [&](long j) { return A.isCompressed() ? outer[j + 1] - outer[j] : A.innerNonZeroPtr()[j]; };
+  SparseMatrix S(na, na);
+  long* so = S.outerIndexPtr();
+  so[0] = 0;
+  for (long j = 0, a = 0; j < A.cols(); ++j) {
+    if (a_of[size_t(j)] < 0) continue;
+    long count = 0;
+    for (long k = outer[j]; k < outer[j] + nnz_of(j); ++k) count += a_of[size_t(inner[k])] >= 0;
+    so[a + 1] = so[a] + count;
+    ++a;
+  }
+  S.resizeNonZeros(so[na]);
+  long* si = S.innerIndexPtr();
+  double* sv = S.valuePtr();
+  for (long j = 0, p = 0; j < A.cols(); ++j) {
+    if (a_of[size_t(j)] < 0) continue;
+    for (long k = outer[j]; k < outer[j] + nnz_of(j); ++k)
+      if (const long r = a_of[size_t(inner[k])]; r >= 0) {
+        si[p] = r;
+        sv[p++] = value[k];
+      }
+  }
+  return S;
+}
+
 void collect_spc(const Model& model, int sid, std::set<int>& seen, const DofMap& gset,
                  std::map<long, double>& spc) {
   if (!seen.insert(sid).second) return;
@@ -248,9 +280,17 @@ ReducedSystem apply_constraints(const Model& model, const StructuralMatrices& gm
       }
     rs.T.resize(n, rs.aset.size());
     rs.T.setFromTriplets(t.begin(), t.end());
-    SparseMatrix Tt = rs.T.transpose();
-    rs.K = SparseMatrix(Tt * gm.K * rs.T);
-    rs.M = SparseMatrix(Tt * gm.M * rs.T);
+    SparseMatrix K, M;
+    if (resolved.empty()) {  // T selects: K_aa = K(a, a)
+      K = select_rows_and_columns(gm.K, a_of, rs.aset.size());
+      M = select_rows_and_columns(gm.M, a_of, rs.aset.size());
+    } else {
+      SparseMatrix Tt = rs.T.transpose();
+      K = Tt * gm.K * rs.T;
+      M = Tt * gm.M * rs.T;
+    }
+    rs.K.swap(K);  // (assignment would copy: structural_matrices.h)
+    rs.M.swap(M);
     rs.summary.n_spc = static_cast<long>(spc.size());
     rs.summary.n_dependent = static_cast<long>(eq.dependent.size());
     rs.summary.n_independent = rs.aset.size();
@@ -302,11 +342,10 @@ ReducedSystem apply_constraints(const Model& model, const StructuralMatrices& gm
   }
   if (added.empty()) return rs;
   for (const auto& d : added) spc[gset.index(d)] = 0.0;
-  ReducedSystem out;
-  build(out);
-  out.summary.n_spc -= static_cast<long>(added.size());
-  out.summary.autospc = added;
-  return out;
+  build(rs);  // again, with the AUTOSPC DOFs (one named result: returned without a copy)
+  rs.summary.n_spc -= static_cast<long>(added.size());
+  rs.summary.autospc = added;
+  return rs;
 }
 
 }  // namespace flexrom::core

@@ -342,3 +342,30 @@ TEST(Rbe3, CornerDisplacementSystemsDoNotChangeTheLoadShare) {
           << "corner " << i << " basic force " << comp + 1 << ": " << f[comp] << ", F/4 = " << F[comp] / 4;
   }
 }
+
+// Without rigid elements T only selects DOFs, and K_aa, M_aa are extracted directly
+// (constraints.cpp select_rows_and_columns) instead of formed as Tᵀ K T: the same matrices,
+// entry for entry. SPC set 1 clamps the root; grid 6 (PS = 4, no element) and grid 200 (a
+// grounded z spring and a mass, nothing else) leave 5 + 5 singular DOFs to AUTOSPC, so the
+// second build runs too.
+TEST(Constraints, SelectionWithoutRigidElementsEqualsTheTransformation) {
+  std::string s = cantilever();
+  s += "GRID,6,,0.5,0.,1.,,4\n";
+  s += test::grid(200, Eigen::Vector3d(3, 0, 0));
+  s += "CELAS2,90,1.E5,200,3\n";
+  s += "CONM2,91,200,,2.\n";
+  auto m = core::read_model_text(s, "select.bdf");
+  auto g = core::assemble(m);
+  core::ConstraintOptions co;
+  co.spc_set = 1;
+  auto rs = core::apply_constraints(m, g, co);
+  EXPECT_EQ(rs.summary.n_dependent, 0);
+  EXPECT_EQ(long(rs.summary.autospc.size()), 10) << "grid 6: components 1235 and 6; grid 200: all but 3";
+  const core::SparseMatrix Tt = rs.T.transpose();
+  const Eigen::MatrixXd K = Eigen::MatrixXd(Tt * g.K * rs.T), M = Eigen::MatrixXd(Tt * g.M * rs.T);
+  ASSERT_EQ(rs.K.rows(), K.rows());
+  EXPECT_EQ((Eigen::MatrixXd(rs.K) - K).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((Eigen::MatrixXd(rs.M) - M).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GT(K.norm(), 0.0);
+  EXPECT_GT(M.norm(), 0.0);
+}

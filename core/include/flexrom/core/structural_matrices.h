@@ -8,6 +8,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "flexrom/core/model.h"
@@ -34,16 +35,32 @@ class DofMap {
   std::vector<std::pair<DofRef, long>> sorted_;
 };
 
+// Eigen 3.4's SparseMatrix has no move constructor or assignment: moving one copies it (0.7 GB
+// for the 1M-DOF wing box's K), and `A = {}` copies an empty matrix into A, keeping the storage.
+// The structs below that hold model-size matrices therefore move by swapping, and release()
+// frees a matrix's storage.
+inline void release(SparseMatrix& A) { SparseMatrix().swap(A); }
+
 struct StructuralMatrices {
   DofMap gset;          // all grids × 6, grids sorted by id
   SparseMatrix K, M;    // g-set, full symmetric storage
+
+  StructuralMatrices() = default;
+  StructuralMatrices(const StructuralMatrices&) = default;
+  StructuralMatrices& operator=(const StructuralMatrices&) = default;
+  StructuralMatrices(StructuralMatrices&& o) noexcept { swap(o); }
+  StructuralMatrices& operator=(StructuralMatrices&& o) noexcept {
+    swap(o);
+    return *this;
+  }
+  void swap(StructuralMatrices& o) noexcept {
+    std::swap(gset, o.gset);
+    K.swap(o.K);
+    M.swap(o.M);
+  }
 };
 
 StructuralMatrices assemble(const Model& model);
-
-// Frees A's storage. Eigen 3.4's SparseMatrix has no move assignment: `A = {}` copies an empty
-// matrix into A and keeps the allocation (at 1M DOFs the g-set K is 0.7 GB).
-inline void release(SparseMatrix& A) { SparseMatrix().swap(A); }
 
 // Displacement directions (columns) of a grid, in basic.
 Eigen::Matrix3d grid_axes(const Model& model, const Grid& g);
@@ -72,6 +89,23 @@ struct ReducedSystem {
   ConstraintSummary summary;
   // u_g from a-set displacements (columns).
   Eigen::MatrixXd expand(const Eigen::MatrixXd& ua, bool with_enforced = true) const;
+
+  ReducedSystem() = default;
+  ReducedSystem(const ReducedSystem&) = default;
+  ReducedSystem& operator=(const ReducedSystem&) = default;
+  ReducedSystem(ReducedSystem&& o) noexcept { swap(o); }
+  ReducedSystem& operator=(ReducedSystem&& o) noexcept {
+    swap(o);
+    return *this;
+  }
+  void swap(ReducedSystem& o) noexcept {
+    std::swap(aset, o.aset);
+    T.swap(o.T);
+    u_enforced.swap(o.u_enforced);
+    K.swap(o.K);
+    M.swap(o.M);
+    std::swap(summary, o.summary);
+  }
 };
 
 ReducedSystem apply_constraints(const Model& model, const StructuralMatrices& g,

@@ -437,6 +437,9 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
   }
 
   auto t_vectors0 = Clock::now();
+  // The work blocks are done with; freed before the vectors are formed, which would otherwise
+  // be the run's memory peak (3 n b doubles: 384 MB at 1M DOFs).
+  for (Mat* w : {&MB, &U, &MU}) Mat().swap(*w);
   r.theta = theta.head(want);
   r.vectors = Q.leftCols(q) * S.leftCols(want);
   if (o.polish && qn > q) {

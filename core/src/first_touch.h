@@ -9,7 +9,9 @@
 // CHOLMOD's factorization of the 1M-DOF wing box, which zeroes its 2.5 GB factor supernode by
 // supernode on the calling thread, took 21.9 s against 16.2 s when the factor's memory was
 // first touched on two threads (a standalone program factoring the same matrix with 4 GB of
-// other memory resident, as in the modal solve; 11.1 s with nothing else resident). So:
+// other memory resident; 11.1 s with nothing else resident). With 0.75 GB resident, about what
+// the benchmark holds, four runs each gave 13.9-19.3 s with the parallel first touch and
+// 15.0-17.6 s without (means 16.35 and 16.34 s): it pays when the process holds more. So:
 //   - the buffers that live through a solve (the factor, the Lanczos basis) are first touched
 //     in parallel where they are allocated;
 //   - buffers a loop needs on every pass are allocated once (Scratch) instead of per call,

@@ -381,12 +381,12 @@ std::vector<double> shell_corner_jacobians(const ShellGeometry& g, ShellElement:
   return dets;
 }
 
-// Allman's triangle (see the top): the rows of (ε_x, ε_y, γ_xy) and of the in-plane rotation
-// ω = ½(v,x − u,y) over the 18 element DOFs at (r, s); Jinv is the inverse of the (constant)
-// Jacobian of the corner map.
+// Allman's triangle (see the top): the rows of (ε_x, ε_y, γ_xy) and of the drilling strain
+// θz − ω (θz interpolated linearly from the corners, ω = ½(v,x − u,y) of the LST field) over the
+// 18 element DOFs at (r, s); Jinv is the inverse of the (constant) Jacobian of the corner map.
 struct AllmanRows {
   Eigen::Matrix<double, 3, 18> strain;
-  Eigen::Matrix<double, 1, 18> rotation;
+  Eigen::Matrix<double, 1, 18> drilling;
 };
 AllmanRows allman_membrane(const ShellGeometry& g, const Eigen::Matrix2d& Jinv, double r, double s) {
   const Shape q = shape(Kind::CTRIA6, r, s);
@@ -420,7 +420,10 @@ AllmanRows allman_membrane(const ShellGeometry& g, const Eigen::Matrix2d& Jinv, 
     W(2 * a) = -0.5 * Ny;
     W(2 * a + 1) = 0.5 * Nx;
   }
-  return {B * T, W * T};
+  Eigen::Matrix<double, 1, 18> drilling = -(W * T);
+  const double L[3] = {1 - r - s, r, s};
+  for (int i = 0; i < 3; ++i) drilling(6 * i + 5) += L[i];
+  return {B * T, drilling};
 }
 
 ElementMatrices shell_matrices(const Model& model, const ShellElement& e, const MassOptions& mo) {
@@ -478,9 +481,7 @@ ElementMatrices shell_matrices(const Model& model, const ShellElement& e, const 
     if (allman) {
       AllmanRows ar = allman_membrane(g, Jinv, r, s);
       E.topRows(3) = ar.strain;
-      drill.setZero();
-      for (int i = 0; i < 3; ++i) drill(6 * i + 5) = sh.N[static_cast<size_t>(i)];
-      drill -= ar.rotation;
+      drill = ar.drilling;
     }
     ShellSection sec = src.variable ? section_at(model, e, src, g, thickness_at(kind, src, r, s)) : sec0;
     Mat6 C = abd(sec);
@@ -532,11 +533,7 @@ ElementMatrices shell_matrices(const Model& model, const ShellElement& e, const 
       drill(6 * i + 1) = -0.5 * Nx;
       drill(6 * i) = 0.5 * Ny;
     }
-    if (allman) {
-      drill.setZero();
-      for (int i = 0; i < 3; ++i) drill(6 * i + 5) = sh.N[static_cast<size_t>(i)];
-      drill -= allman_membrane(g, J0inv, 1.0 / 3, 1.0 / 3).rotation;
-    }
+    if (allman) drill = allman_membrane(g, J0inv, 1.0 / 3, 1.0 / 3).drilling;
     K.noalias() += (drill_centre_k * area) * drill.transpose() * drill;
   }
   if (qm6 && Kaa.norm() > 0) {

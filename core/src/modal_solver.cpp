@@ -200,7 +200,6 @@ ModalSummary ModalSolver::solve(const SparseMatrix& K, const SparseMatrix& M, Mo
   } else {
     Factorization factor;
     FactorizationSummary fs = factor.factorize(shifted_lower(K, M, s.shift), options_.factorization);
-    s.factor_seconds = fs.seconds;
     s.factorization = fs;
     if (!fs.ok) {
       s.failed_dof = fs.failed_column;
@@ -235,7 +234,7 @@ ModalSummary ModalSolver::solve(const SparseMatrix& K, const SparseMatrix& M, Mo
   s.converged = s.message.empty() && modes.size() > 0;
   if (modes.size() == 0 && s.message.empty()) s.message = "no modes found";
   s.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  s.solve_seconds = s.total_seconds - s.factor_seconds;
+  s.solve_seconds = s.total_seconds - s.factorization.seconds;
   return s;
 }
 

@@ -311,7 +311,7 @@ int main(int argc, char** argv) {
     out += fmt::format("  \"constraints_seconds\": {:.6f},\n", t_constraints);
     out += fmt::format("  \"assembly_constraints_seconds\": {:.6f},\n", t_assemble + t_constraints);
     out += fmt::format("  \"modes_seconds\": {:.6f},\n", t_modes);
-    out += fmt::format("  \"factor_seconds\": {:.6f},\n  \"solve_seconds\": {:.6f},\n", s.factor_seconds,
+    out += fmt::format("  \"factor_seconds\": {:.6f},\n  \"solve_seconds\": {:.6f},\n", s.factorization.seconds,
                        s.solve_seconds);
     const fc::FactorizationSummary& fs = s.factorization;
     out += fmt::format("  \"analyze_seconds\": {:.6f},\n", fs.analyze_seconds);
@@ -330,7 +330,7 @@ int main(int argc, char** argv) {
     out += fmt::format("  \"lower_bound_block\": {},\n  \"lower_bound_solve_seconds\": {:.6f},\n", wide_block,
                        t_wide);
     out += fmt::format("  \"lower_bound_seconds\": {:.6f},\n  \"lower_bound_refactor_seconds\": {:.6f},\n",
-                       t_wide >= 0 ? s.factor_seconds + t_wide : -1.0, t_refactor);
+                       t_wide >= 0 ? s.factorization.seconds + t_wide : -1.0, t_refactor);
     out += fmt::format("  \"max_residual\": {:.3e},\n  \"max_orthogonality_error\": {:.3e},\n", s.max_residual,
                        s.max_orthogonality_error);
     out += fmt::format("  \"own_cpu_seconds\": {:.2f},\n  \"other_processes_cpu_seconds\": {:.2f},\n", own_cpu,

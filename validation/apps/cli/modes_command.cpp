@@ -71,7 +71,7 @@ int report_modes(const Common& c, const ModesResult& r) {
     j["dofs"] = r.solved_dofs;
     j["max_residual"] = s.max_residual;
     j["shift"] = s.shift;
-    j["factor_seconds"] = s.factor_seconds;
+    j["factor_seconds"] = s.factorization.seconds;
     j["solve_seconds"] = s.solve_seconds;
     j["operator_seconds"] = s.operator_seconds;
     j["operator_solves"] = s.operator_solves;
@@ -88,7 +88,7 @@ int report_modes(const Common& c, const ModesResult& r) {
   say(c, fmt::format("{} modes by {} (shift {:.4g}, {} steps, {} right-hand sides in {} block solves; "
                      "factorization {:.3f} s ({} ordering, {} nonzeros), solves {:.3f} s, rest {:.3f} s)\n",
                      modes.size(), s.method, s.shift, s.iterations, s.operator_solves, s.block_solves,
-                     s.factor_seconds, f.ordering.empty() ? "no" : f.ordering,
+                     f.seconds, f.ordering.empty() ? "no" : f.ordering,
                      f.factor_nonzeros < 1000000 ? fmt::format("{}", f.factor_nonzeros)
                                                  : fmt::format("{:.1f} million", 1e-6 * double(f.factor_nonzeros)),
                      s.operator_seconds, s.solve_seconds - s.operator_seconds));

@@ -52,8 +52,7 @@ struct ModalSummary {
   long block_size = 0;                       // BlockKrylov: right-hand sides per block
   long second_passes = 0;                    // BlockKrylov: steps that reorthogonalized twice
   std::string method;
-  double factor_seconds = 0;   // factorization of K − σM
-  FactorizationSummary factorization;  // its ordering, nnz(L), flops, analysis time
+  FactorizationSummary factorization;  // of K − σM: time, ordering, nnz(L), flops, analysis time
   double operator_seconds = 0; // inside the (block) solves with the factor
   double multiply_seconds = 0; // BlockKrylov: products with M
   double basis_seconds = 0;    // BlockKrylov: dense basis work (Gram–Schmidt, Rayleigh–Ritz, Ritz vectors)

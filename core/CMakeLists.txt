@@ -16,6 +16,8 @@ add_library(flexrom_core
   src/factorization.cpp
   src/fill_ordering.cpp
   src/supernodal_solve.cpp
+  src/supernodal_numeric.cpp
+  src/subtree_schedule.cpp
   src/first_touch.cpp
   src/block_krylov.cpp
   src/modal_solver.cpp

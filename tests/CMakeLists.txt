@@ -8,6 +8,10 @@ foreach(lib core rom)
   endif()
   add_executable(flexrom_${lib}_tests ${sources})
   target_include_directories(flexrom_${lib}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  if(lib STREQUAL "core")  # the core tests also test core's private pieces (core/src/*.h) and call CHOLMOD
+    target_include_directories(flexrom_core_tests PRIVATE ${CMAKE_SOURCE_DIR}/core/src)
+    target_link_libraries(flexrom_core_tests PRIVATE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+  endif()
   target_link_libraries(flexrom_${lib}_tests PRIVATE flexrom::${lib} GTest::gtest_main)
   target_compile_options(flexrom_${lib}_tests PRIVATE ${flexrom_warnings})
   target_compile_definitions(flexrom_${lib}_tests PRIVATE FLEXROM_SHARED_DIR="${FLEXROM_SHARED_DIR}"

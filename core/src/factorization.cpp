@@ -2,6 +2,8 @@
 
 #include "fill_ordering.h"
 #include "first_touch.h"
+#include "supernodal_numeric.h"
+#include "subtree_schedule.h"
 #include "supernodal_solve.h"
 
 #include <cholmod.h>
@@ -132,7 +134,16 @@ FactorizationSummary Factorization::factorize(const SparseMatrix& A, const Facto
     if (!impl_->L) {
       s.message = "CHOLMOD analyze failed (out of memory?)";
     } else {
-      cholmod_l_factorize(&cs, impl_->L, &c);
+      if (o.supernodal && impl_->L->is_super && o.factor_threads != 1) {
+        detail::NumericOptions no;
+        no.threads = o.factor_threads > 0 ? o.factor_threads : detail::hardware_threads();
+        const detail::NumericSummary ns = detail::supernodal_numeric(cs, *impl_->L, no, c);
+        if (ns.out_of_memory) c.status = CHOLMOD_OUT_OF_MEMORY;
+        s.numeric = "subtrees on " + std::to_string(ns.threads) + (ns.threads == 1 ? " thread" : " threads");
+      } else {
+        cholmod_l_factorize(&cs, impl_->L, &c);
+        s.numeric = "CHOLMOD";
+      }
       s.ok = c.status == CHOLMOD_OK && impl_->L->minor == impl_->L->n;
       if (!s.ok) {
         s.failed_column = static_cast<long>(impl_->L->minor);

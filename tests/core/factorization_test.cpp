@@ -6,42 +6,12 @@
 #include <random>
 
 #include "flexrom/core/factorization.h"
+#include "test_support.h"
 
 namespace core = flexrom::core;
+using flexrom::test::grid_matrix;
 
 namespace {
-
-// A finite-element-like SPD matrix: an nx × ny × nz grid of nodes with `dofs` DOFs each, every
-// pair of neighbours along the grid lines and the in-plane diagonals coupled by a random element
-// matrix Bᵀ B (B random (dofs + 2) × 2 dofs), plus a small diagonal so that it is definite.
-core::SparseMatrix grid_matrix(int nx, int ny, int nz, int dofs, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const long n = long(dofs) * nx * ny * nz;
-  std::vector<Eigen::Triplet<double, long>> t;
-  auto node = [&](int i, int j, int k) { return (long(k) * ny + j) * nx + i; };
-  auto couple = [&](long a, long b) {
-    Eigen::MatrixXd B(dofs + 2, 2 * dofs);
-    for (long k = 0; k < B.size(); ++k) B.data()[k] = u(rng);
-    Eigen::MatrixXd k = B.transpose() * B;
-    for (int r = 0; r < 2 * dofs; ++r)
-      for (int c = 0; c < 2 * dofs; ++c)
-        t.emplace_back((r < dofs ? dofs * a : dofs * b) + r % dofs, (c < dofs ? dofs * a : dofs * b) + c % dofs,
-                       k(r, c));
-  };
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        if (i + 1 < nx) couple(node(i, j, k), node(i + 1, j, k));
-        if (j + 1 < ny) couple(node(i, j, k), node(i, j + 1, k));
-        if (k + 1 < nz) couple(node(i, j, k), node(i, j, k + 1));
-        if (i + 1 < nx && j + 1 < ny) couple(node(i, j, k), node(i + 1, j + 1, k));
-      }
-  for (long d = 0; d < n; ++d) t.emplace_back(d, d, 0.1);
-  core::SparseMatrix A(n, n);
-  A.setFromTriplets(t.begin(), t.end());
-  return A;
-}
 
 double relative_residual(const core::SparseMatrix& A, const Eigen::MatrixXd& X, const Eigen::MatrixXd& B) {
   return (A * X - B).norm() / B.norm();

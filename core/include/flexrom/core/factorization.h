@@ -22,6 +22,10 @@ struct FactorizationOptions {
   // (0: the machine's cores; supernodal_solve.h), or 1 for CHOLMOD's own solve, whose
   // parallelism is that of the BLAS inside each supernode.
   int solve_threads = 0;
+  // The numeric supernodal factorization split over the elimination tree on this many threads
+  // (0: the machine's cores; supernodal_numeric.h), or 1 for CHOLMOD's own cholmod_l_factorize,
+  // whose parallelism is that of the BLAS inside each supernode.
+  int factor_threads = 0;
 };
 
 struct FactorizationSummary {
@@ -32,6 +36,7 @@ struct FactorizationSummary {
   long factor_nonzeros = 0;  // nonzeros of L
   double factor_flops = 0;   // floating-point operations of the numeric factorization (CHOLMOD's count)
   std::string ordering;      // the fill-reducing ordering used: "AMD", "METIS", "NESDIS", ...
+  std::string numeric;       // who factored: "subtrees on N threads" or "CHOLMOD"
   std::string message;
 };
 

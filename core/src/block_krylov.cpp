@@ -267,25 +267,32 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
   // (Daniel, Gragg, Kaufman, Stewart 1976 criterion) or the normalization was ill-conditioned,
   // since round-off left along Q grows by R's condition number and the block's own
   // orthonormality error by its square.
+  // The Gram matrix of the projected block comes without another pass over it: with
+  // G₀ = U_inᵀ M U_in and C = Qᵀ M U_in (Q M-orthonormal),
+  //   (U_in − Q C)ᵀ M (U_in − Q C) = G₀ − CᵀC,
+  // accurate to ε‖G₀‖, i.e. to ε κ(R)² relative, the order of the normalization's own error; so
+  // the one-pass block is normalized straight into Q and M Q_new formed once from it.
   auto extend = [&](long c, Mat& C, Mat& R, double scale2) {
     auto t0 = Clock::now();
     const double t_multiply0 = t_multiply;
     const long c_in = c;
     C = Mat::Zero(qn, c);
     spmm(U, c, MU);
-    Vec before = U.leftCols(c).cwiseProduct(MU.leftCols(c)).colwise().sum().transpose();
+    Mat G = U.leftCols(c).transpose() * MU.leftCols(c);
+    const Vec before = G.diagonal();
     if (qn > 0) {
       C.noalias() = Q.leftCols(qn).transpose() * MU.leftCols(c);
       U.leftCols(c).noalias() -= Q.leftCols(qn) * C;
-      spmm(U, c, MU);
+      G.noalias() -= C.transpose() * C;
     }
-    Vec after = U.leftCols(c).cwiseProduct(MU.leftCols(c)).colwise().sum().transpose();
+    const Vec after = G.diagonal();
     // Squared M-norms below (ε/10)² of the block's scale are round-off: deflated.
     double ref = scale2;
     for (long i = 0; i < c_in; ++i) ref = std::max(ref, before[i]);
     bool again = false;
     for (long i = 0; i < c_in; ++i) again = again || after[i] < 0.25 * before[i];
-    R = orthonormalize_block(U, MU, MB, c, 1e-2 * eps * eps * ref);  // MB: scratch until the end
+    Mat B;
+    R = gram_basis(G, 1e-2 * eps * eps * ref, B);
     // A Gram-matrix normalization leaves an error of about ε κ(R)² in Uᵀ M U: redo it (and the
     // projection) when κ(R) > 100.
     if (R.rows() > 0) {
@@ -293,7 +300,12 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
       double smax = sv.singularValues()(0), smin = sv.singularValues()(sv.singularValues().size() - 1);
       again = again || smin < 1e-2 * smax;
     }
+    long k = R.rows();
+    if (qn + k > cap) throw std::logic_error("block_krylov_eigen: basis overflow");
     if (R.rows() > 0 && again) {
+      // U B and M U B from the projected block itself (MB is scratch until the end).
+      spmm(U, c, MU);
+      R = orthonormalize_block(U, MU, MB, c, 1e-2 * eps * eps * ref);
       if (qn > 0) {
         Mat C2 = Q.leftCols(qn).transpose() * MU.leftCols(c);
         U.leftCols(c).noalias() -= Q.leftCols(qn) * C2;
@@ -305,11 +317,15 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
       Mat R2 = orthonormalize_block(U, MU, MB, c, 1e-6);
       R = R2 * R;
       ++r.second_passes;
+      k = c;
+      Q.middleCols(qn, k) = U.leftCols(k);
+      MB.swap(MU);
+    } else if (k > 0) {
+      Q.middleCols(qn, k).noalias() = U.leftCols(c) * B;
+      const auto t_m = Clock::now();
+      Mop.apply(Q.col(qn).data(), MB.data(), k);
+      t_multiply += since(t_m);
     }
-    const long k = c;
-    if (qn + k > cap) throw std::logic_error("block_krylov_eigen: basis overflow");
-    Q.middleCols(qn, k) = U.leftCols(k);
-    MB.swap(MU);
     t_basis += since(t0) - (t_multiply - t_multiply0);
     return k;
   };
@@ -366,14 +382,13 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
       solve(MB, bc, U);
       ++r.steps;
       auto t0 = Clock::now();
+      // Q_blkᵀ M U before the previous block's term is taken out: the same up to Q_blkᵀ M Q_prev
+      // (round-off), and both terms then leave U in one product with the adjacent columns
+      // Q_{p0:qn} = [Q_prev Q_blk].
       Mat C0 = Mat::Zero(qn, bc);
-      if (q > p0) {
-        C0.middleRows(p0, q - p0) = H.block(q, p0, bc, q - p0).transpose();
-        U.leftCols(bc).noalias() -= Q.middleCols(p0, q - p0) * C0.middleRows(p0, q - p0);
-      }
-      Mat Ablk = MB.leftCols(bc).transpose() * U.leftCols(bc);
-      U.leftCols(bc).noalias() -= Q.middleCols(q, bc) * Ablk;
-      C0.middleRows(q, bc) = Ablk;
+      if (q > p0) C0.middleRows(p0, q - p0) = H.block(q, p0, bc, q - p0).transpose();
+      C0.middleRows(q, bc).noalias() = MB.leftCols(bc).transpose() * U.leftCols(bc);
+      U.leftCols(bc).noalias() -= Q.middleCols(p0, qn - p0) * C0.middleRows(p0, qn - p0);
       const double scale2 = C0.colwise().squaredNorm().maxCoeff();
       t_basis += since(t0);
       Mat C, R;

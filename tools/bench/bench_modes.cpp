@@ -5,6 +5,7 @@
 //                       [--method default|lanczos|block] [--block-size B] [--basis-size M]
 //                       [--shift S] [--progress] [--lower-bound] [--ordering default|amd|metis|nesdis]
 //                       [--solve-threads N]   (1: CHOLMOD's own solve)
+//                       [--factor-threads N]  (1: CHOLMOD's own numeric factorization)
 //
 // Steps, each timed on a steady clock:
 //   read      read_model (lexing, cross-references)            - reported, not compared
@@ -165,7 +166,7 @@ bool set_method(O& o, const std::string& m, int block_size) {
 [[noreturn]] void usage(const char* argv0) {
   fmt::print(stderr, "usage: {} DECK.bdf [--h5 OUT.h5] [--modes N] [--ncv N] [--tol T] "
                      "[--method default|lanczos|block] [--block-size B] [--basis-size M] [--shift S] [--progress] "
-                     "[--lower-bound] [--ordering default|amd|metis|nesdis] [--solve-threads N]\n",
+                     "[--lower-bound] [--ordering default|amd|metis|nesdis] [--solve-threads N] [--factor-threads N]\n",
              argv0);
   std::exit(2);
 }
@@ -175,7 +176,7 @@ bool set_method(O& o, const std::string& m, int block_size) {
 int main(int argc, char** argv) {
   std::string deck, h5_path;
   std::optional<int> n_modes;
-  int ncv = 0, block_size = 0, basis_size = 0, solve_threads = 0;
+  int ncv = 0, block_size = 0, basis_size = 0, solve_threads = 0, factor_threads = 0;
   bool progress = false, lower_bound = false;
   std::optional<double> tol, shift;
   std::string method = "default", ordering = "default";
@@ -197,6 +198,7 @@ int main(int argc, char** argv) {
     else if (a == "--lower-bound") lower_bound = true;
     else if (a == "--ordering") ordering = next();
     else if (a == "--solve-threads") solve_threads = std::stoi(next());
+    else if (a == "--factor-threads") factor_threads = std::stoi(next());
     else if (a == "-h" || a == "--help") usage(argv[0]);
     else if (!a.empty() && a[0] == '-') usage(argv[0]);
     else if (deck.empty()) deck = a;
@@ -247,6 +249,7 @@ int main(int argc, char** argv) {
     else if (ordering == "nesdis") mo.factorization.ordering = Ordering::NESDIS;
     else if (ordering != "default") usage(argv[0]);
     mo.factorization.solve_threads = solve_threads;
+    mo.factorization.factor_threads = factor_threads;
     if (!set_method(mo, method, block_size)) {
       fmt::print(stderr, "flexrom_bench_modes: this core has no modal method '{}'\n", method);
       return 3;
@@ -317,6 +320,7 @@ int main(int argc, char** argv) {
     out += fmt::format("  \"analyze_seconds\": {:.6f},\n", fs.analyze_seconds);
     out += fmt::format("  \"ordering\": {},\n  \"factor_nonzeros\": {},\n  \"factor_gflop\": {:.3f},\n",
                        json_string(fs.ordering), fs.factor_nonzeros, fs.factor_flops * 1e-9);
+    out += fmt::format("  \"numeric_factorization\": {},\n", json_string(fs.numeric));
     out += fmt::format("  \"method_requested\": {},\n  \"method\": {},\n", json_string(method),
                        json_string(method_name(s)));
     out += fmt::format("  \"iterations\": {},\n  \"operator_solves\": {},\n", s.iterations, s.operator_solves);

@@ -79,6 +79,7 @@ int report_modes(const Common& c, const ModesResult& r) {
     j["method"] = s.method;
     j["factor_nonzeros"] = s.factorization.factor_nonzeros;
     j["factor_ordering"] = s.factorization.ordering;
+    j["numeric_factorization"] = s.factorization.numeric;
     if (r.autospc) j["autospc_dofs"] = r.autospc;
     std::cout << j.dump(2) << "\n";
     return 0;

@@ -102,6 +102,7 @@ FactorizationSummary Factorization::factorize(const SparseMatrix& A, const Facto
   impl_->backend = o.backend;
   if (o.backend == FactorizationOptions::Backend::Eigen) {
     impl_->eigen.compute(A);
+    s.numeric = "Eigen SimplicialLLT";
     s.ok = impl_->eigen.info() == Eigen::Success;
     if (!s.ok) s.message = "Eigen SimplicialLLT: matrix is not positive definite";
   } else {
@@ -139,7 +140,7 @@ FactorizationSummary Factorization::factorize(const SparseMatrix& A, const Facto
         no.threads = o.factor_threads > 0 ? o.factor_threads : detail::hardware_threads();
         const detail::NumericSummary ns = detail::supernodal_numeric(cs, *impl_->L, no, c);
         if (ns.out_of_memory) c.status = CHOLMOD_OUT_OF_MEMORY;
-        s.numeric = "subtrees on " + std::to_string(ns.threads) + (ns.threads == 1 ? " thread" : " threads");
+        s.numeric = ns.threads == 1 ? "one thread" : "subtrees on " + std::to_string(ns.threads) + " threads";
       } else {
         cholmod_l_factorize(&cs, impl_->L, &c);
         s.numeric = "CHOLMOD";

@@ -87,12 +87,12 @@ int report_modes(const Common& c, const ModesResult& r) {
   say(c, fmt::format("{}: {}\n", r.source, r.constraints));
   const core::FactorizationSummary& f = s.factorization;
   say(c, fmt::format("{} modes by {} (shift {:.4g}, {} steps, {} right-hand sides in {} block solves; "
-                     "factorization {:.3f} s ({} ordering, {} nonzeros), solves {:.3f} s, rest {:.3f} s)\n",
+                     "factorization {:.3f} s ({} ordering, {} nonzeros, {}), solves {:.3f} s, rest {:.3f} s)\n",
                      modes.size(), s.method, s.shift, s.iterations, s.operator_solves, s.block_solves,
                      f.seconds, f.ordering.empty() ? "no" : f.ordering,
                      f.factor_nonzeros < 1000000 ? fmt::format("{}", f.factor_nonzeros)
                                                  : fmt::format("{:.1f} million", 1e-6 * double(f.factor_nonzeros)),
-                     s.operator_seconds, s.solve_seconds - s.operator_seconds));
+                     f.numeric.empty() ? "dense" : f.numeric, s.operator_seconds, s.solve_seconds - s.operator_seconds));
   say(c, "  mode      frequency [Hz]     eigenvalue      residual\n");
   for (long i = 0; i < modes.size(); ++i)
     say(c, fmt::format("  {:4d}  {:18.6f}  {:14.6e}  {:10.2e}\n", i + 1, modes.frequencies_hz[i],

@@ -36,7 +36,7 @@ struct FactorizationSummary {
   long factor_nonzeros = 0;  // nonzeros of L
   double factor_flops = 0;   // floating-point operations of the numeric factorization (CHOLMOD's count)
   std::string ordering;      // the fill-reducing ordering used: "AMD", "METIS", "NESDIS", ...
-  std::string numeric;       // who factored: "subtrees on N threads" or "CHOLMOD"
+  std::string numeric;       // who factored: "subtrees on N threads", "one thread", "CHOLMOD" or "Eigen SimplicialLLT"
   std::string message;
 };
 

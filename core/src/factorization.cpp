@@ -155,6 +155,10 @@ FactorizationSummary Factorization::factorize(const SparseMatrix& A, const Facto
       if (s.ok && impl_->L->is_super && o.solve_threads != 1)
         impl_->solver = std::make_unique<detail::SupernodalSolver>(*impl_->L, o.solve_threads);
       s.factor_nonzeros = static_cast<long>(c.lnz);
+      if (impl_->L->is_super) {
+        s.supernodes = static_cast<long>(impl_->L->nsuper);
+        s.stored_values = static_cast<long>(impl_->L->xsize);
+      }
       s.factor_flops = c.fl;
       s.ordering = ordering_name(c.method[c.selected].ordering);
     }

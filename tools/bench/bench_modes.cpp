@@ -199,6 +199,7 @@ int main(int argc, char** argv) {
     else if (a == "--ordering") ordering = next();
     else if (a == "--solve-threads") solve_threads = std::stoi(next());
     else if (a == "--factor-threads") factor_threads = std::stoi(next());
+
     else if (a == "-h" || a == "--help") usage(argv[0]);
     else if (!a.empty() && a[0] == '-') usage(argv[0]);
     else if (deck.empty()) deck = a;
@@ -250,6 +251,7 @@ int main(int argc, char** argv) {
     else if (ordering != "default") usage(argv[0]);
     mo.factorization.solve_threads = solve_threads;
     mo.factorization.factor_threads = factor_threads;
+
     if (!set_method(mo, method, block_size)) {
       fmt::print(stderr, "flexrom_bench_modes: this core has no modal method '{}'\n", method);
       return 3;
@@ -321,6 +323,7 @@ int main(int argc, char** argv) {
     out += fmt::format("  \"ordering\": {},\n  \"factor_nonzeros\": {},\n  \"factor_gflop\": {:.3f},\n",
                        json_string(fs.ordering), fs.factor_nonzeros, fs.factor_flops * 1e-9);
     out += fmt::format("  \"numeric_factorization\": {},\n", json_string(fs.numeric));
+    out += fmt::format("  \"supernodes\": {},\n  \"factor_stored_values\": {},\n", fs.supernodes, fs.stored_values);
     out += fmt::format("  \"method_requested\": {},\n  \"method\": {},\n", json_string(method),
                        json_string(method_name(s)));
     out += fmt::format("  \"iterations\": {},\n  \"operator_solves\": {},\n", s.iterations, s.operator_solves);

@@ -34,6 +34,8 @@ struct FactorizationSummary {
   double seconds = 0;          // in all
   double analyze_seconds = 0;  // of which ordering and symbolic analysis
   long factor_nonzeros = 0;  // nonzeros of L
+  long supernodes = 0;       // supernodal factor: supernodes, and the values stored (with the
+  long stored_values = 0;    // explicit zeros that amalgamation adds)
   double factor_flops = 0;   // floating-point operations of the numeric factorization (CHOLMOD's count)
   std::string ordering;      // the fill-reducing ordering used: "AMD", "METIS", "NESDIS", ...
   std::string numeric;       // who factored: "subtrees on N threads", "one thread", "CHOLMOD" or "Eigen SimplicialLLT"

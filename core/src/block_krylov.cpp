@@ -233,7 +233,17 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
   auto t_solves = std::chrono::duration<double>::zero();
   const double eps = std::numeric_limits<double>::epsilon();
 
-  SymmetricProduct Mop(M);
+  // The basis lives in the factor's order (Factorization::permutation()), so that the solves skip
+  // their two scattered permutations (0.14 s per block of 16 at 1M DOFs): M is permuted once to
+  // P M Pᵀ, and the Ritz vectors are put back in DOF order at the end.
+  const std::vector<long>& perm = shifted.permutation();
+  SparseMatrix Mp;
+  if (!perm.empty()) {
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, long> P(n);
+    for (long k = 0; k < n; ++k) P.indices()[perm[size_t(k)]] = k;  // (P x)_k = x_{perm[k]}
+    Mp = M.twistedBy(P);                                               // (P M Pᵀ)_{kl} = M_{perm[k], perm[l]}
+  }
+  SymmetricProduct Mop(perm.empty() ? M : Mp);
   double t_multiply = 0, t_basis = 0, t_ritz = 0;
   // Y = M X on the first c columns (storage of both at least n × c).
   auto spmm = [&](const Mat& X, long c, Mat& Y) {
@@ -244,7 +254,7 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
   // X = A V = (K − σM)⁻¹ (M V) for the first c columns of MV.
   auto solve = [&](const Mat& MV, long c, Mat& X) {
     auto t0 = std::chrono::steady_clock::now();
-    shifted.solve_inplace(MV.data(), X.data(), c);
+    shifted.solve_permuted_inplace(MV.data(), X.data(), c);
     t_solves += std::chrono::steady_clock::now() - t0;
     ++r.block_solves;
     r.vector_solves += c;
@@ -462,6 +472,12 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
     Mat P = Rb.leftCols(want) * r.theta.cwiseInverse().asDiagonal();
     r.vectors.noalias() += Q.middleCols(q, qn - q) * P;
     for (long i = 0; i < want; ++i) r.vectors.col(i) /= std::sqrt(1 + P.col(i).squaredNorm());
+  }
+  if (!perm.empty()) {
+    Mat V(n, r.vectors.cols());
+    for (long j = 0; j < V.cols(); ++j)
+      for (long k = 0; k < n; ++k) V(perm[size_t(k)], j) = r.vectors(k, j);
+    r.vectors.swap(V);
   }
   t_basis += since(t_vectors0);
   r.solve_seconds = t_solves.count();

@@ -99,6 +99,7 @@ FactorizationSummary Factorization::factorize(const SparseMatrix& A, const Facto
   auto t0 = std::chrono::steady_clock::now();
   FactorizationSummary s;
   n_ = A.rows();
+  permutation_.clear();
   impl_->backend = o.backend;
   if (o.backend == FactorizationOptions::Backend::Eigen) {
     impl_->eigen.compute(A);
@@ -154,6 +155,10 @@ FactorizationSummary Factorization::factorize(const SparseMatrix& A, const Facto
       }
       if (s.ok && impl_->L->is_super && o.solve_threads != 1)
         impl_->solver = std::make_unique<detail::SupernodalSolver>(*impl_->L, o.solve_threads);
+      if (s.ok && impl_->solver && impl_->L->Perm) {
+        const long* p = static_cast<const long*>(impl_->L->Perm);
+        permutation_.assign(p, p + n_);
+      }
       s.factor_nonzeros = static_cast<long>(c.lnz);
       if (impl_->L->is_super) {
         s.supernodes = static_cast<long>(impl_->L->nsuper);
@@ -191,6 +196,14 @@ void Factorization::solve_inplace(const double* b, double* x, long ncols) const 
   cholmod_dense* xd = cholmod_l_solve(CHOLMOD_A, impl_->L, &bd, &c);
   std::memcpy(x, xd->x, sizeof(double) * bd.nzmax);
   cholmod_l_free_dense(&xd, &c);
+}
+
+void Factorization::solve_permuted_inplace(const double* b, double* x, long ncols) const {
+  if (permutation_.empty()) {
+    solve_inplace(b, x, ncols);
+    return;
+  }
+  impl_->solver->solve(b, x, ncols, detail::SupernodalSolver::Order::Factor);
 }
 
 Eigen::MatrixXd Factorization::solve(const Eigen::MatrixXd& B) const {

@@ -82,18 +82,22 @@ void SupernodalSolver::backward(long s, double* Y, long nrhs, double* work) cons
   trsm('N', int(nrhs), int(nscol), Ls, int(nsrow), W, int(nrhs));
 }
 
-void SupernodalSolver::solve(const double* b, double* x, long nrhs) const {
+void SupernodalSolver::solve(const double* b, double* x, long nrhs, Order order) const {
   if (nrhs <= 0) return;
   std::lock_guard<std::mutex> lock(mutex_);  // one solve at a time: the buffers are shared
   const long n = n_;
   const int T = threads_;
   const long nwork = std::max<long>(max_off_, 1) * nrhs;
   double* Y = y_.data(size_t(n * nrhs));
-  // Y(:, i) = b(P(i), :): permuted and transposed.
-  for (long i = 0; i < n; ++i) {
-    const long src = perm_ ? perm_[i] : i;
-    for (long c = 0; c < nrhs; ++c) Y[i * nrhs + c] = b[src + c * n];
-  }
+  const long* perm = order == Order::Dofs ? perm_ : nullptr;
+  // Y(:, i) = b(P(i), :): permuted and transposed, on all threads (the reads of b are scattered
+  // rows of nrhs columns, a cache miss each: 0.06 s per block of 16 at 1M DOFs on one thread).
+  split_over_threads(n, T, [&](long i0, long i1) {
+    for (long i = i0; i < i1; ++i) {
+      const long src = perm ? perm[i] : i;
+      for (long c = 0; c < nrhs; ++c) Y[i * nrhs + c] = b[src + c * n];
+    }
+  });
 
   // Forward: the subtrees in parallel, then the top.
   if (T > 1) {
@@ -138,10 +142,12 @@ void SupernodalSolver::solve(const double* b, double* x, long nrhs) const {
     run(0);
     for (auto& th : pool) th.join();
   }
-  for (long i = 0; i < n; ++i) {
-    const long dst = perm_ ? perm_[i] : i;
-    for (long c = 0; c < nrhs; ++c) x[dst + c * n] = Y[i * nrhs + c];
-  }
+  split_over_threads(n, T, [&](long i0, long i1) {
+    for (long i = i0; i < i1; ++i) {
+      const long dst = perm ? perm[i] : i;
+      for (long c = 0; c < nrhs; ++c) x[dst + c * n] = Y[i * nrhs + c];
+    }
+  });
 }
 
 }  // namespace flexrom::core::detail

@@ -38,7 +38,9 @@ class SupernodalSolver {
   // transposed right-hand sides and the per-thread buffers are kept from call to call (an
   // eigensolver makes hundreds of calls; at 1M DOFs and 16 columns Y alone is 128 MB of fresh
   // pages otherwise, first_touch.h); concurrent calls on one solver run one after the other.
-  void solve(const double* b, double* x, long ncols) const;
+  // Order::Factor: b and x are already in the factor's order (row k is DOF Perm[k]).
+  enum class Order { Dofs, Factor };
+  void solve(const double* b, double* x, long ncols, Order order = Order::Dofs) const;
   int threads() const { return threads_; }
 
  private:

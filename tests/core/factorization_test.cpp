@@ -3,6 +3,7 @@
 // orderings and solve and against the residual of A x = b.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "flexrom/core/factorization.h"
@@ -89,4 +90,26 @@ TEST(Factorization, DefaultOrderingTakesGridGraphMetisOnASolid) {
   EXPECT_EQ(c.default_.ordering, "METIS");
   EXPECT_LT(c.default_.factor_nonzeros, c.amd.factor_nonzeros);
   EXPECT_LE(double(c.default_.factor_nonzeros), 1.1 * double(c.metis.factor_nonzeros));
+}
+
+// Solves in the factor's order (Factorization::permutation()): the same as permuting the
+// right-hand sides, solving, and permuting back.
+TEST(Factorization, SolveInTheFactorsOrder) {
+  const core::SparseMatrix A = grid_matrix(30, 20, 1, 6, 4);
+  core::Factorization f;
+  ASSERT_TRUE(f.factorize(A).ok);
+  const std::vector<long>& p = f.permutation();
+  ASSERT_EQ(long(p.size()), A.rows());
+  std::vector<char> seen(p.size(), 0);
+  for (long k : p) seen[size_t(k)] = 1;
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), A.rows());  // a permutation
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 7);
+  const Eigen::MatrixXd X = f.solve(B);
+  Eigen::MatrixXd Bp(A.rows(), 7), Xp(A.rows(), 7);
+  for (long k = 0; k < A.rows(); ++k) Bp.row(k) = B.row(p[size_t(k)]);
+  f.solve_permuted_inplace(Bp.data(), Xp.data(), 7);
+  double diff = 0;
+  for (long k = 0; k < A.rows(); ++k) diff = std::max(diff, (Xp.row(k) - X.row(p[size_t(k)])).cwiseAbs().maxCoeff());
+  std::printf("|x_permuted - P x| = %.2e (|x| max %.2e)\n", diff, X.cwiseAbs().maxCoeff());
+  EXPECT_LT(diff, 1e-13 * X.cwiseAbs().maxCoeff());
 }

@@ -4,6 +4,7 @@
 #include <Eigen/Dense>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "flexrom/core/structural_matrices.h"
 
@@ -56,10 +57,18 @@ class Factorization {
   void solve_inplace(const double* b, double* x, long ncols) const;  // b and x may alias
   long rows() const { return n_; }
 
+  // The fill-reducing permutation, new → old (row k of the factor is DOF permutation()[k]), or
+  // empty when the factor has none (Eigen backend, CHOLMOD's simplicial path).
+  const std::vector<long>& permutation() const { return permutation_; }
+  // X = A⁻¹ B with B and X in the factor's order: row k is DOF permutation()[k]. An eigensolver
+  // that keeps its vectors in that order saves the two scattered permutations of every solve.
+  void solve_permuted_inplace(const double* b, double* x, long ncols) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   long n_ = 0;
+  std::vector<long> permutation_;
 };
 
 }  // namespace flexrom::core

@@ -474,6 +474,7 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
     for (long i = 0; i < want; ++i) r.vectors.col(i) /= std::sqrt(1 + P.col(i).squaredNorm());
   }
   if (!perm.empty()) {
+    Mat().swap(Q);  // done with; the copy in DOF order would otherwise raise the peak
     Mat V(n, r.vectors.cols());
     for (long j = 0; j < V.cols(); ++j)
       for (long k = 0; k < n; ++k) V(perm[size_t(k)], j) = r.vectors(k, j);

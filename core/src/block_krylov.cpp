@@ -311,9 +311,11 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
       again = again || smin < 1e-2 * smax;
     }
     long k = R.rows();
-    if (qn + k > cap) throw std::logic_error("block_krylov_eigen: basis overflow");
+    auto check_room = [&] {
+      if (qn + k > cap) throw std::logic_error("block_krylov_eigen: basis overflow");
+    };
     if (R.rows() > 0 && again) {
-      // U B and M U B from the projected block itself (MB is scratch until the end).
+      // The normalization from the projected block's own Gram matrix (MB is scratch until the end).
       spmm(U, c, MU);
       R = orthonormalize_block(U, MU, MB, c, 1e-2 * eps * eps * ref);
       if (qn > 0) {
@@ -328,9 +330,11 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
       R = R2 * R;
       ++r.second_passes;
       k = c;
+      check_room();
       Q.middleCols(qn, k) = U.leftCols(k);
       MB.swap(MU);
     } else if (k > 0) {
+      check_room();
       Q.middleCols(qn, k).noalias() = U.leftCols(c) * B;
       const auto t_m = Clock::now();
       Mop.apply(Q.col(qn).data(), MB.data(), k);

@@ -6,10 +6,11 @@
 // CHOLMOD 4's supernodal factorization (SuiteSparse 5.12, Debian 12) walks the supernodes one
 // after the other; its only parallelism is the BLAS inside each supernode. A shell model's
 // supernodes are small (the 1M-DOF wing box has 68,886, 14 columns on average), and the threaded
-// BLAS on them runs at a fraction of one core's speed. Measured standalone on that model's
-// K − σM (273 GFLOP, nothing else resident): cholmod_l_factorize 12.7-13.3 s, this
-// factorization 5.2-5.6 s on two threads (the subtrees 3.8-4.1 s, the 18 top supernodes
-// 1.4-1.5 s), the factors equal to round-off.
+// BLAS on them runs at a fraction of one core's speed. Measured on that model's K − σM (273
+// GFLOP) in a standalone program with this kernel and nothing else resident:
+// cholmod_l_factorize 12.7-13.3 s, this factorization 5.2-5.6 s on two threads (the subtrees
+// 3.8-4.1 s, the 18 top supernodes 1.4-1.5 s), the factors equal to round-off; inside the
+// modes benchmark 7.4-8.6 s after the 2.4-3.3 s analysis.
 //
 // The method is CHOLMOD's left-looking supernodal one (METHODS.md §1, Ng and Peyton 1993):
 // for each supernode s, columns [k1, k2) and rows R_s (the first nscol of them its own

@@ -1,6 +1,7 @@
 #include "flexrom/core/block_krylov.h"
 
 #include "first_touch.h"
+#include "split_over_threads.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
@@ -152,15 +153,8 @@ void SymmetricProduct::apply(const double* X, double* Y, long c) const {
     else
       symmetric_sweep(A.outerIndexPtr(), A.innerIndexPtr(), A.valuePtr(), Xt.data(), Yt.data(), c, j0, j1);
   };
-  const long threads = std::clamp<long>(long(std::thread::hardware_concurrency()), 1, 4);
-  if (threads == 1 || double(A.nonZeros()) * double(c) < 4e6) {
-    sweep(0, n);
-  } else {
-    std::vector<std::thread> pool;
-    for (long t = 1; t < threads; ++t) pool.emplace_back(sweep, n * t / threads, n * (t + 1) / threads);
-    sweep(0, n / threads);
-    for (auto& th : pool) th.join();
-  }
+  const int threads = std::clamp(int(std::thread::hardware_concurrency()), 1, 4);
+  detail::split_over_threads(n, double(A.nonZeros()) * double(c) < 4e6 ? 1 : threads, sweep);
   if (!sparse_rows) Eigen::Map<Eigen::MatrixXd>(Y, n, c) = Yt.transpose();
 }
 

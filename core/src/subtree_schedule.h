@@ -12,7 +12,6 @@
 // the multifrontal solvers).
 #include <cholmod.h>
 
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -37,20 +36,6 @@ struct SubtreeSchedule {
   std::vector<char> is_top;                                 // per supernode
   double top_share = 1;                                     // of the work
 };
-
-// f(i0, i1) over [0, n) split into `threads` contiguous ranges, one per thread (the calling
-// thread takes the first).
-template <class F>
-void split_over_threads(long n, int threads, F&& f) {
-  if (threads <= 1 || n < 2 * threads) {
-    f(0L, n);
-    return;
-  }
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back([&f, n, t, threads] { f(n * t / threads, n * (t + 1) / threads); });
-  f(0L, n / threads);
-  for (auto& th : pool) th.join();
-}
 
 // The machine's cores, 1 to 8: the default thread count of the subtree phases.
 int hardware_threads();

@@ -1,6 +1,7 @@
 #include "supernodal_solve.h"
 
 #include "blas.h"
+#include "split_over_threads.h"
 #include "subtree_schedule.h"
 
 #include <algorithm>

@@ -199,7 +199,6 @@ int main(int argc, char** argv) {
     else if (a == "--ordering") ordering = next();
     else if (a == "--solve-threads") solve_threads = std::stoi(next());
     else if (a == "--factor-threads") factor_threads = std::stoi(next());
-
     else if (a == "-h" || a == "--help") usage(argv[0]);
     else if (!a.empty() && a[0] == '-') usage(argv[0]);
     else if (deck.empty()) deck = a;
@@ -251,7 +250,6 @@ int main(int argc, char** argv) {
     else if (ordering != "default") usage(argv[0]);
     mo.factorization.solve_threads = solve_threads;
     mo.factorization.factor_threads = factor_threads;
-
     if (!set_method(mo, method, block_size)) {
       fmt::print(stderr, "flexrom_bench_modes: this core has no modal method '{}'\n", method);
       return 3;

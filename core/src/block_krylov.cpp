@@ -44,6 +44,13 @@ Mat gram_basis(Mat G, double drop, Mat& B) {
   return R;
 }
 
+// B alone (gram_basis without R).
+Mat gram_basis_only(const Mat& G, double drop) {
+  Mat B;
+  gram_basis(G, drop, B);
+  return B;
+}
+
 Mat orthonormalize_within(Mat& U, Mat& MU, double drop) {
   Mat B;
   Mat R = gram_basis(U.transpose() * MU, drop, B);
@@ -198,6 +205,13 @@ Eigen::VectorXd eigen_residuals(const SparseMatrix& K, const SparseMatrix& M, co
 // Rayleigh–Ritz step), block tridiagonal after a plain start and arrow-shaped after a thick
 // restart. M Q is not stored (products with M are cheap next to the dense passes over Q on a
 // memory-bound machine, and it halves the memory).
+// Every new block takes the pass against all of Q (full reorthogonalization). Partial
+// reorthogonalization (an ω-recurrence estimate of Qᵀ M Q_new, the pass only above a level) was
+// tried and not kept: in shift-invert the estimate grows about 10³ per step, so a level that
+// keeps the modes' residuals (1e-12) skipped 1 pass in 14 on the 50k wing box, and looser ones
+// skipped half but let the loss run past the estimate after a thick restart, raising the
+// residuals 40-160× (tools/bench/README.md). Skipping only the subtraction when the
+// measured C B is below 1e-12 saved 6 of 18 passes at 1M DOFs, within the run-to-run scatter.
 BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseMatrix& M,
                                      const BlockKrylovOptions& o) {
   if (auto msg = o.validate(); !msg.empty()) throw std::invalid_argument("block_krylov_eigen: " + msg);
@@ -262,11 +276,52 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
   long q = 0, qn = 0;
   long p0 = 0;  // the block before the newest starts at column p0 (its coupling H_{q:qn, p0:q})
 
+  // U −= Q C over the columns of Q that the new block leans on. Row i of C B (B the block's
+  // normalization) is Q_iᵀ M Q_new as it would be without the subtraction, a cosine. After the
+  // recurrence has removed the large terms, a few columns of Q (the Ritz directions that
+  // converged first) stand at 1e-14–1e-13 and the others lower: on the 50k and 200k wing boxes,
+  // with the full subtraction at every step, 2–11 columns were above 1e-14. Rows below kLeaning
+  // are zeroed in C (so that U_in = Q C + Q_new R stays exact) and their columns of Q are not
+  // read a second time; with more than half the columns above it, the subtraction runs over all
+  // of Q. What is left below 1e-14 grows in the next steps (about 10³ per step), so steps that
+  // subtract little alternate with steps that subtract most: 1056 of 2040 columns at 200k, with
+  // the same modes, residuals and orthogonality (7.7e-14) as the full subtraction.
+  auto subtract_leaning_columns = [&](Mat& C, const Mat& B, long c) {
+    constexpr double kLeaning = 1e-14;
+    const long rows = C.rows();
+    std::vector<char> lean(size_t(rows), 1);
+    long count = rows;
+    if (B.cols() > 0) {
+      const Vec cosine = (C * B).cwiseAbs().rowwise().maxCoeff();
+      count = 0;
+      for (long i = 0; i < rows; ++i) count += (lean[size_t(i)] = cosine[i] > kLeaning);
+    }
+    r.projected_columns += rows;
+    if (2 * count > rows) {
+      U.leftCols(c).noalias() -= Q.leftCols(rows) * C;
+      r.subtracted_columns += rows;
+      return;
+    }
+    r.subtracted_columns += count;
+    for (long i = 0; i < rows; ++i)
+      if (!lean[size_t(i)]) C.row(i).setZero();
+    for (long a = 0; a < rows;) {  // runs of consecutive leaning columns
+      if (!lean[size_t(a)]) {
+        ++a;
+        continue;
+      }
+      long e = a;
+      while (e < rows && lean[size_t(e)]) ++e;
+      U.leftCols(c).noalias() -= Q.middleCols(a, e - a) * C.middleRows(a, e - a);
+      a = e;
+    }
+  };
+
   // Appends the M-orthonormal part of U's first c columns to the basis as columns [qn, qn + k)
   // and returns k; on return C (qn × c) and R (k × c) satisfy
   //   U_in = Q_{0:qn} (C_in + C) + Q_{qn:qn+k} R,
-  // and MB holds M Q_{qn:qn+k}. One block classical Gram–Schmidt pass against all of Q, then
-  // normalization. U arrives with the Lanczos recurrence's large components already removed, so
+  // and MB holds M Q_{qn:qn+k}. One block classical Gram–Schmidt pass (the inner products with
+  // all of Q, the subtraction over the columns U leans on), then normalization. U arrives with the Lanczos recurrence's large components already removed, so
   // the pass only takes out round-off; a second pass follows when it removed much of a column
   // (Daniel, Gragg, Kaufman, Stewart 1976 criterion) or the normalization was ill-conditioned,
   // since round-off left along Q grows by R's condition number and the block's own
@@ -284,15 +339,15 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
     spmm(U, c, MU);
     Mat G = U.leftCols(c).transpose() * MU.leftCols(c);
     const Vec before = G.diagonal();
-    if (qn > 0) {
-      C.noalias() = Q.leftCols(qn).transpose() * MU.leftCols(c);
-      U.leftCols(c).noalias() -= Q.leftCols(qn) * C;
-      G.noalias() -= C.transpose() * C;
-    }
-    const Vec after = G.diagonal();
     // Squared M-norms below (ε/10)² of the block's scale are round-off: deflated.
     double ref = scale2;
     for (long i = 0; i < c_in; ++i) ref = std::max(ref, before[i]);
+    if (qn > 0) {
+      C.noalias() = Q.leftCols(qn).transpose() * MU.leftCols(c);
+      subtract_leaning_columns(C, gram_basis_only(G, 1e-2 * eps * eps * ref), c);
+      G.noalias() -= C.transpose() * C;
+    }
+    const Vec after = G.diagonal();
     bool again = false;
     for (long i = 0; i < c_in; ++i) again = again || after[i] < 0.25 * before[i];
     Mat B;

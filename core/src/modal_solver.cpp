@@ -116,6 +116,8 @@ void block_modes(const Factorization& factor, const SparseMatrix& M, long nev, c
   s.basis_seconds = br.basis_seconds + br.ritz_seconds;
   s.block_size = br.block_size;
   s.second_passes = br.second_passes;
+  s.projected_columns = br.projected_columns;
+  s.subtracted_columns = br.subtracted_columns;
   if (!br.converged)
     s.message = fmt::format("block Lanczos did not converge in {} steps and {} restarts (largest residual {:.2e})",
                             br.steps, br.restarts, br.residuals.size() ? br.residuals.maxCoeff() : 0.0);

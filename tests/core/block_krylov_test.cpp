@@ -126,6 +126,10 @@ TEST(BlockKrylov, ResidualEstimatesAndCounts) {
   for (long i = 1; i < r.theta.size(); ++i) EXPECT_GE(r.theta[i - 1], r.theta[i]) << "descending";
   Eigen::MatrixXd MX = core::SymmetricProduct(t.M)(r.vectors);
   EXPECT_LT(max_abs_offdiag_identity(r.vectors.transpose() * MX), 1e-11);
+  // The Gram–Schmidt subtraction read only the columns of Q the new blocks leaned on, and the
+  // vectors above stayed M-orthonormal all the same.
+  EXPECT_GT(r.projected_columns, 0);
+  EXPECT_LT(r.subtracted_columns, r.projected_columns);
   // ‖A x − θ x‖_M / θ from the recurrence bounds the operator residual of the vectors returned
   // (purified, so they are better still).
   Eigen::MatrixXd AX(r.vectors.rows(), r.vectors.cols());

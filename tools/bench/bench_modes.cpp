@@ -143,6 +143,8 @@ FLEXROM_OPTIONAL_FIELD(basis_seconds, -1.0)
 FLEXROM_OPTIONAL_FIELD(check_seconds, -1.0)
 FLEXROM_OPTIONAL_FIELD(block_size, 0L)
 FLEXROM_OPTIONAL_FIELD(second_passes, 0L)
+FLEXROM_OPTIONAL_FIELD(projected_columns, 0L)
+FLEXROM_OPTIONAL_FIELD(subtracted_columns, 0L)
 #undef FLEXROM_OPTIONAL_FIELD
 
 // Returns false when the core cannot run the requested method.
@@ -330,6 +332,8 @@ int main(int argc, char** argv) {
     out += fmt::format("  \"block_size\": {},\n  \"multiply_seconds\": {:.6f},\n", ::block_size(s),
                        multiply_seconds(s));
     out += fmt::format("  \"second_passes\": {},\n", ::second_passes(s));
+    out += fmt::format("  \"projected_columns\": {},\n  \"subtracted_columns\": {},\n", ::projected_columns(s),
+                       ::subtracted_columns(s));
     out += fmt::format("  \"basis_seconds\": {:.6f},\n  \"check_seconds\": {:.6f},\n", basis_seconds(s),
                        check_seconds(s));
     out += fmt::format("  \"lower_bound_block\": {},\n  \"lower_bound_solve_seconds\": {:.6f},\n", wide_block,

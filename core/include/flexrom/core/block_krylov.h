@@ -10,8 +10,8 @@
 // the CHOLMOD factor (BLAS-3 in the supernodes) and extends an M-orthonormal basis
 // Q = [Q₁ Q₂ … Q_j]: the block Lanczos relation
 //     A Q_{1..j} = Q_{1..j} T_j + Q_{j+1} B_j E_jᵀ,   T_j = Qᵀ M A Q (block tridiagonal),
-// holds with every new block M-orthogonalized against all of Q (two block classical Gram–Schmidt
-// passes). The Ritz pairs (θ, x = Q s) of T_j have the operator residual
+// holds with every new block M-orthogonalized against all of Q (block classical Gram–Schmidt,
+// a second pass when the first cancelled). The Ritz pairs (θ, x = Q s) of T_j have the operator residual
 //     ‖A x − θ x‖_M = ‖B_j s_j‖   (s_j: the last block of s),
 // which costs nothing to evaluate, so the method stops at the first step where the n_eigen
 // largest θ all meet the tolerance. With the block as wide as the number of wanted modes plus a
@@ -21,7 +21,8 @@
 // hand (one inverse-iteration step without a solve): the residual of K φ = λ M φ drops from
 // ‖(K − σM) r‖/θ to ‖M r‖/θ² (r = A x − θ x).
 // Each step: one block solve, two or three products with M, one block classical Gram–Schmidt
-// pass against all of Q after the recurrence terms (a second one when the first cancelled).
+// pass after the recurrence terms (a second one when the first cancelled): the inner products
+// with all of Q, the subtraction only over the few columns whose component is above round-off.
 // Memory: Q, n × (basis + b) doubles, and three n × b work blocks, allocated once (a fresh
 // allocation of this size is mapped and zero-filled page by page by the kernel on every use).
 #include <Eigen/Dense>
@@ -58,6 +59,9 @@ struct BlockKrylovResult {
   int restarts = 0;          // thick restarts
   int steps = 0;             // block Lanczos steps (block solves after the filtering one)
   int second_passes = 0;     // steps that needed a second Gram–Schmidt pass
+  // Columns of Q in the Gram–Schmidt passes' inner products, and in their subtractions (only
+  // the columns a new block leans on are subtracted; block_krylov.cpp), summed over the steps.
+  long projected_columns = 0, subtracted_columns = 0;
   long block_solves = 0, vector_solves = 0;
   double solve_seconds = 0;  // inside the block solves
   double multiply_seconds = 0;  // products with M

@@ -51,6 +51,8 @@ struct ModalSummary {
   long block_solves = 0;                     // solve calls (each a block of right-hand sides)
   long block_size = 0;                       // BlockKrylov: right-hand sides per block
   long second_passes = 0;                    // BlockKrylov: steps that reorthogonalized twice
+  long projected_columns = 0;                // BlockKrylov: columns of Q in the Gram–Schmidt inner products
+  long subtracted_columns = 0;               // and in the subtractions (block_krylov.h), over all steps
   std::string method;
   FactorizationSummary factorization;  // of K − σM: time, ordering, nnz(L), flops, analysis time
   double operator_seconds = 0; // inside the (block) solves with the factor

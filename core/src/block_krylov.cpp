@@ -205,13 +205,13 @@ Eigen::VectorXd eigen_residuals(const SparseMatrix& K, const SparseMatrix& M, co
 // Rayleigh–Ritz step), block tridiagonal after a plain start and arrow-shaped after a thick
 // restart. M Q is not stored (products with M are cheap next to the dense passes over Q on a
 // memory-bound machine, and it halves the memory).
-// Every new block takes the pass against all of Q (full reorthogonalization). Partial
+// Every new block's inner products with all of Q are measured (full reorthogonalization); the
+// subtraction then reads only the columns it leans on (subtract_leaning_columns). Partial
 // reorthogonalization (an ω-recurrence estimate of Qᵀ M Q_new, the pass only above a level) was
 // tried and not kept: in shift-invert the estimate grows about 10³ per step, so a level that
 // keeps the modes' residuals (1e-12) skipped 1 pass in 14 on the 50k wing box, and looser ones
 // skipped half but let the loss run past the estimate after a thick restart, raising the
-// residuals 40-160× (tools/bench/README.md). Skipping only the subtraction when the
-// measured C B is below 1e-12 saved 6 of 18 passes at 1M DOFs, within the run-to-run scatter.
+// residuals 40-160× (tools/bench/README.md).
 BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseMatrix& M,
                                      const BlockKrylovOptions& o) {
   if (auto msg = o.validate(); !msg.empty()) throw std::invalid_argument("block_krylov_eigen: " + msg);

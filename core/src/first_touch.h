@@ -11,7 +11,10 @@
 // first touched on two threads (a standalone program factoring the same matrix with 4 GB of
 // other memory resident; 11.1 s with nothing else resident). With 0.75 GB resident, about what
 // the benchmark holds, four runs each gave 13.9-19.3 s with the parallel first touch and
-// 15.0-17.6 s without (means 16.35 and 16.34 s): it pays when the process holds more. So:
+// 15.0-17.6 s without (means 16.35 and 16.34 s): it pays when the process holds more. Writing
+// 1.4 GiB of fresh memory (a test program) took 0.34-0.45 s on two threads with 0.1 GiB held and
+// 2.6-3.5 s with 4 GiB held; paging the Lanczos basis in on a second thread beside CHOLMOD's
+// single-threaded analysis slowed the analysis by more than it saved (tools/bench/README.md). So:
 //   - the buffers that live through a solve (the factor, the Lanczos basis) are first touched
 //     in parallel where they are allocated;
 //   - buffers a loop needs on every pass are allocated once (Scratch) instead of per call,

@@ -321,8 +321,9 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
   // and returns k; on return C (qn × c) and R (k × c) satisfy
   //   U_in = Q_{0:qn} (C_in + C) + Q_{qn:qn+k} R,
   // and MB holds M Q_{qn:qn+k}. One block classical Gram–Schmidt pass (the inner products with
-  // all of Q, the subtraction over the columns U leans on), then normalization. U arrives with the Lanczos recurrence's large components already removed, so
-  // the pass only takes out round-off; a second pass follows when it removed much of a column
+  // all of Q, the subtraction over the columns U leans on), then normalization. U arrives with
+  // the Lanczos recurrence's large components already removed, so the pass only takes out
+  // round-off; a second pass follows when it removed much of a column
   // (Daniel, Gragg, Kaufman, Stewart 1976 criterion) or the normalization was ill-conditioned,
   // since round-off left along Q grows by R's condition number and the block's own
   // orthonormality error by its square.

@@ -11,7 +11,8 @@
 // Q = [Q₁ Q₂ … Q_j]: the block Lanczos relation
 //     A Q_{1..j} = Q_{1..j} T_j + Q_{j+1} B_j E_jᵀ,   T_j = Qᵀ M A Q (block tridiagonal),
 // holds with every new block M-orthogonalized against all of Q (block classical Gram–Schmidt,
-// a second pass when the first cancelled). The Ritz pairs (θ, x = Q s) of T_j have the operator residual
+// a second pass when the first cancelled). The Ritz pairs (θ, x = Q s) of T_j have the
+// operator residual
 //     ‖A x − θ x‖_M = ‖B_j s_j‖   (s_j: the last block of s),
 // which costs nothing to evaluate, so the method stops at the first step where the n_eigen
 // largest θ all meet the tolerance. With the block as wide as the number of wanted modes plus a
@@ -22,7 +23,7 @@
 // ‖(K − σM) r‖/θ to ‖M r‖/θ² (r = A x − θ x).
 // Each step: one block solve, two or three products with M, one block classical Gram–Schmidt
 // pass after the recurrence terms (a second one when the first cancelled): the inner products
-// with all of Q, the subtraction only over the few columns whose component is above round-off.
+// with all of Q, the subtraction only over the columns whose component is above 1e-14.
 // Memory: Q, n × (basis + b) doubles, and three n × b work blocks, allocated once (a fresh
 // allocation of this size is mapped and zero-filled page by page by the kernel on every use).
 #include <Eigen/Dense>

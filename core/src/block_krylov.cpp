@@ -1,5 +1,6 @@
 #include "flexrom/core/block_krylov.h"
 
+#include "sequential_blas.h"
 #include "first_touch.h"
 #include "split_over_threads.h"
 
@@ -56,20 +57,6 @@ Mat orthonormalize_within(Mat& U, Mat& MU, double drop) {
   Mat R = gram_basis(U.transpose() * MU, drop, B);
   U = U * B;
   MU = MU * B;
-  return R;
-}
-
-// The same on work blocks (n × b storage, the first c columns in use): W is scratch, the
-// results end in U and MU (by swapping storage) and c becomes the kept count.
-Mat orthonormalize_block(Mat& U, Mat& MU, Mat& W, long& c, double drop) {
-  Mat B;
-  Mat R = gram_basis(U.leftCols(c).transpose() * MU.leftCols(c), drop, B);
-  const long k = B.cols();
-  W.leftCols(k).noalias() = U.leftCols(c) * B;
-  U.swap(W);
-  W.leftCols(k).noalias() = MU.leftCols(c) * B;
-  MU.swap(W);
-  c = k;
   return R;
 }
 
@@ -165,6 +152,14 @@ void SymmetricProduct::apply(const double* X, double* Y, long c) const {
   if (!sparse_rows) Eigen::Map<Eigen::MatrixXd>(Y, n, c) = Yt.transpose();
 }
 
+void SymmetricProduct::apply_rows(const double* Xt, double* Yt, long c) const {
+  const SparseMatrix& A = *A_;
+  const int threads = std::clamp(int(std::thread::hardware_concurrency()), 1, 4);
+  detail::split_over_threads(A.cols(), double(A.nonZeros()) * double(c) < 4e6 ? 1 : threads, [&](long j0, long j1) {
+    symmetric_sweep(A.outerIndexPtr(), A.innerIndexPtr(), A.valuePtr(), Xt, Yt, c, j0, j1);
+  });
+}
+
 std::string BlockKrylovOptions::validate() const {
   if (n_eigen < 1) return "n_eigen must be at least 1";
   if (block_size < 0 || basis_size < 0) return "block_size and basis_size must not be negative";
@@ -225,10 +220,12 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
   // block solves, b = 32 8, b = 48 7; on the 50k wing box, whose panel modes cluster above the
   // fourth mode, b = 16, 24, 32 took 18, 15, 13 with a basis of 10 blocks (16 with 6 blocks
   // at b = 24). Capped at 48: wider blocks cost more than they save.
-  // Large models: the basis (10 blocks and the newest), the three work blocks and the solve's
-  // transposed copy of its right-hand sides, 15 b n doubles, are kept within 2 GB, which narrows the block (at most 16 at 1M DOFs). Measured for 20 modes
-  // on the 1M-DOF wing box: b = 12, 16, 24 took 264, 304, 360 right-hand sides in 22, 19, 15
-  // block solves, 66.0, 57.6, 63.1 s and peaks of 5.98, 6.43, 7.34 GB.
+  // Large models: 15 b n doubles are kept within 2 GB, which narrows the block (at most 16 at 1M
+  // DOFs). The bound was set when the basis (10 blocks and the newest), three work blocks and the
+  // solve's transposed copy of its right-hand sides made 15 b n; with two work blocks by rows and
+  // no copy they are 13 b n. Measured for 20 modes on the 1M-DOF wing box then: b = 12, 16, 24
+  // took 264, 304, 360 right-hand sides in 22, 19, 15 block solves, 66.0, 57.6, 63.1 s and peaks
+  // of 5.98, 6.43, 7.34 GB.
   long b = o.block_size > 0 ? o.block_size : std::min<long>(nev + std::max<long>(4, nev / 5), 48);
   if (o.block_size <= 0) b = std::min(b, std::max<long>(8, long(2e9 / (8.0 * 15.0 * double(n)))));
   // Small models: room for nev kept vectors and two blocks after a restart.
@@ -253,26 +250,125 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
   }
   SymmetricProduct Mop(perm.empty() ? M : Mp);
   double t_multiply = 0, t_basis = 0, t_ritz = 0;
-  // Y = M X on the first c columns (storage of both at least n × c).
-  auto spmm = [&](const Mat& X, long c, Mat& Y) {
+  const int threads = std::clamp(int(std::thread::hardware_concurrency()), 1, 4);
+
+  // The basis Q (n × cap, by columns), and two work blocks stored by rows (b × n, column-major:
+  // the values of one row of the factor's order contiguous, the layout of the supernodal sweeps
+  // and of the sweep over M, so that neither the solves nor the products with M gather, scatter
+  // or transpose): U, the block being built (the solve writes it in place), and MB, M times the
+  // newest block (the next right-hand side), which inside extend() holds M U. A block of c < b
+  // vectors is stored compactly (c × n).
+  Mat Q(n, cap), H = Mat::Zero(cap, cap);
+  Mat U_rows(b, n), MB_rows(b, n);
+  for (Mat* w : {&Q, &U_rows, &MB_rows})  // first touch on all threads (first_touch.h)
+    detail::parallel_zero(w->data(), sizeof(double) * size_t(w->size()));
+  double* const U = U_rows.data();
+  double* const MB = MB_rows.data();
+  auto rows_of = [n](double* X, long c) { return Eigen::Map<Mat>(X, c, n); };
+  // Yt = M Xt for c vectors by rows.
+  auto multiply = [&](const double* Xt, long c, double* Yt) {
     auto t0 = Clock::now();
-    Mop.apply(X.data(), Y.data(), c);
+    Mop.apply_rows(Xt, Yt, c);
     t_multiply += since(t0);
   };
-  // X = A V = (K − σM)⁻¹ (M V) for the first c columns of MV.
-  auto solve = [&](const Mat& MV, long c, Mat& X) {
+  // Xt = A V = (K − σM)⁻¹ (M V) for c vectors by rows, from MVt = (M V)ᵀ (copied unless aliased).
+  auto solve = [&](const double* MVt, long c, double* Xt) {
     auto t0 = std::chrono::steady_clock::now();
-    shifted.solve_permuted_inplace(MV.data(), X.data(), c);
+    if (MVt != Xt) std::memcpy(Xt, MVt, sizeof(double) * size_t(c) * size_t(n));
+    shifted.solve_permuted_rows_inplace(Xt, c);
     t_solves += std::chrono::steady_clock::now() - t0;
     ++r.block_solves;
     r.vector_solves += c;
   };
-
-  // The basis, and the work blocks: MB = M Q_newest (scratch inside extend, where it is not read),
-  // U (the block being built), MU = M U.
-  Mat Q(n, cap), H = Mat::Zero(cap, cap);
-  Mat MB(n, b), U(n, b), MU(n, b);
-  detail::parallel_zero(Q.data(), sizeof(double) * size_t(Q.size()));  // first touch (first_touch.h)
+  // The products between the basis (by columns) and a block by rows go through the DOFs a
+  // chunk of rows at a time, on all threads with the sequential BLAS: each chunk is one BLAS-3
+  // product with Q's rows in cache and a transposition of a chunk × c tile (the same products as
+  // single BLAS calls with a c × n operand ran 2–3× slower at 1M DOFs, c = 16).
+  constexpr long kChunk = 1024;
+  auto over_chunks = [&](bool parallel, auto&& body) {
+    detail::SequentialBlas sequential;
+    detail::split_over_threads((n + kChunk - 1) / kChunk, parallel ? threads : 1, [&](long c0, long c1) {
+      Mat tile;
+      for (long ch = c0; ch < c1; ++ch) {
+        const long j0 = ch * kChunk;
+        body(j0, std::min(kChunk, n - j0), tile);
+      }
+    });
+  };
+  // Ut −= (Q_runs C_runs)ᵀ for c vectors by rows: runs are [first, end) column ranges of Q,
+  // C has Q's column numbering (rows of C outside the runs are not read).
+  auto subtract_from_rows = [&](double* Ut, long c, const std::vector<std::pair<long, long>>& runs, const Mat& C) {
+    over_chunks(true, [&](long j0, long w, Mat& tile) {
+      tile.setZero(w, c);
+      for (auto [a, e] : runs) tile.noalias() += Q.block(j0, a, w, e - a) * C.middleRows(a, e - a);
+      Eigen::Map<Mat>(Ut + j0 * c, c, w) -= tile.transpose();
+    });
+  };
+  // Q_{col:col+k} = U B, k = B.cols() ≤ c, and U ← U B by rows (k × n, in place): ascending chunks
+  // (the k-row result of a chunk lands at or before its own c-row input, so unread values are
+  // never overwritten; with k = c the chunks are independent and run in parallel).
+  auto normalize_into_basis = [&](double* Ut, long c, const Mat& B, long col) {
+    const long k = B.cols();
+    over_chunks(k == c, [&](long j0, long w, Mat& tile) {
+      tile.noalias() = Eigen::Map<const Mat>(Ut + j0 * c, c, w).transpose() * B;
+      Q.block(j0, col, w, k) = tile;
+      Eigen::Map<Mat>(Ut + j0 * k, k, w) = tile.transpose();
+    });
+  };
+  // Sums of products over the DOFs: body(j0, w, partial) adds the chunk's part to the thread's
+  // partial sum (rows × cols), and the partials are added in thread order (the same result from
+  // run to run).
+  auto sum_over_chunks = [&](long rows, long cols, auto&& body) {
+    const long chunks = (n + kChunk - 1) / kChunk;
+    const int T = int(std::min<long>(threads, std::max<long>(1, chunks / 2)));
+    std::vector<Mat> partial(size_t(T), Mat::Zero(rows, cols));
+    detail::SequentialBlas sequential;
+    std::vector<std::thread> pool;
+    auto run = [&](int t) {
+      for (long ch = chunks * t / T; ch < chunks * (t + 1) / T; ++ch) {
+        const long j0 = ch * kChunk;
+        body(j0, std::min(kChunk, n - j0), partial[size_t(t)]);
+      }
+    };
+    for (int t = 1; t < T; ++t) pool.emplace_back(run, t);
+    run(0);
+    for (auto& th : pool) th.join();
+    for (int t = 1; t < T; ++t) partial[0] += partial[size_t(t)];
+    return partial[0];
+  };
+  // At Btᵀ for two blocks of c vectors by rows (c × c).
+  auto rows_inner = [&](const double* At, const double* Bt, long c) {
+    return sum_over_chunks(c, c, [&](long j0, long w, Mat& acc) {
+      acc.noalias() += Eigen::Map<const Mat>(At + j0 * c, c, w) * Eigen::Map<const Mat>(Bt + j0 * c, c, w).transpose();
+    });
+  };
+  // [Q_{0:qn} U]ᵀ MU for the c vectors U and MU by rows, in one pass over MU: rows 0..qn are
+  // Qᵀ M U, the last c rows Uᵀ M U.
+  auto project = [&](const double* Ut, const double* MUt, long c, long qn) {
+    return sum_over_chunks(qn + c, c, [&](long j0, long w, Mat& acc) {
+      auto MUc = Eigen::Map<const Mat>(MUt + j0 * c, c, w);
+      if (qn > 0) acc.topRows(qn).noalias() += Q.block(j0, 0, w, qn).transpose() * MUc.transpose();
+      acc.bottomRows(c).noalias() += Eigen::Map<const Mat>(Ut + j0 * c, c, w) * MUc.transpose();
+    });
+  };
+  // U ← U B by rows, in place (the same without storing into Q).
+  auto transform = [&](double* Ut, long c, const Mat& B) {
+    const long k = B.cols();
+    over_chunks(k == c, [&](long j0, long w, Mat& tile) {
+      tile.noalias() = Eigen::Map<const Mat>(Ut + j0 * c, c, w).transpose() * B;
+      Eigen::Map<Mat>(Ut + j0 * k, k, w) = tile.transpose();
+    });
+  };
+  // M-orthonormalizes the c vectors U within themselves (MU = M U by rows alongside), as
+  // orthonormalize_within; c becomes the kept count.
+  auto orthonormalize_rows = [&](double* Ut, double* MUt, long& c, double drop) {
+    Mat B;
+    Mat R = gram_basis(rows_inner(Ut, MUt, c), drop, B);
+    transform(Ut, c, B);
+    transform(MUt, c, B);
+    c = B.cols();
+    return R;
+  };
   long q = 0, qn = 0;
   long p0 = 0;  // the block before the newest starts at column p0 (its coupling H_{q:qn, p0:q})
 
@@ -298,29 +394,31 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
     }
     r.projected_columns += rows;
     if (2 * count > rows) {
-      U.leftCols(c).noalias() -= Q.leftCols(rows) * C;
+      subtract_from_rows(U, c, {{0, rows}}, C);
       r.subtracted_columns += rows;
       return;
     }
     r.subtracted_columns += count;
     for (long i = 0; i < rows; ++i)
       if (!lean[size_t(i)]) C.row(i).setZero();
-    for (long a = 0; a < rows;) {  // runs of consecutive leaning columns
+    std::vector<std::pair<long, long>> runs;  // runs of consecutive leaning columns
+    for (long a = 0; a < rows;) {
       if (!lean[size_t(a)]) {
         ++a;
         continue;
       }
       long e = a;
       while (e < rows && lean[size_t(e)]) ++e;
-      U.leftCols(c).noalias() -= Q.middleCols(a, e - a) * C.middleRows(a, e - a);
+      runs.emplace_back(a, e);
       a = e;
     }
+    subtract_from_rows(U, c, runs, C);
   };
 
-  // Appends the M-orthonormal part of U's first c columns to the basis as columns [qn, qn + k)
+  // Appends the M-orthonormal part of the c vectors U to the basis as columns [qn, qn + k)
   // and returns k; on return C (qn × c) and R (k × c) satisfy
   //   U_in = Q_{0:qn} (C_in + C) + Q_{qn:qn+k} R,
-  // and MB holds M Q_{qn:qn+k}. One block classical Gram–Schmidt pass (the inner products with
+  // and MB holds M Q_{qn:qn+k} (by rows). One block classical Gram–Schmidt pass (the inner products with
   // all of Q, the subtraction over the columns U leans on), then normalization. U arrives with
   // the Lanczos recurrence's large components already removed, so the pass only takes out
   // round-off; a second pass follows when it removed much of a column
@@ -337,14 +435,15 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
     const double t_multiply0 = t_multiply;
     const long c_in = c;
     C = Mat::Zero(qn, c);
-    spmm(U, c, MU);
-    Mat G = U.leftCols(c).transpose() * MU.leftCols(c);
+    multiply(U, c, MB);  // MB holds M U until the block is stored
+    const Mat P = project(U, MB, c, qn);  // Qᵀ M U and the Gram matrix Uᵀ M U
+    Mat G = P.bottomRows(c);
     const Vec before = G.diagonal();
     // Squared M-norms below (ε/10)² of the block's scale are round-off: deflated.
     double ref = scale2;
     for (long i = 0; i < c_in; ++i) ref = std::max(ref, before[i]);
     if (qn > 0) {
-      C.noalias() = Q.leftCols(qn).transpose() * MU.leftCols(c);
+      C = P.topRows(qn);
       subtract_leaning_columns(C, gram_basis_only(G, 1e-2 * eps * eps * ref), c);
       G.noalias() -= C.transpose() * C;
     }
@@ -365,29 +464,28 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
       if (qn + k > cap) throw std::logic_error("block_krylov_eigen: basis overflow");
     };
     if (R.rows() > 0 && again) {
-      // The normalization from the projected block's own Gram matrix (MB is scratch until the end).
-      spmm(U, c, MU);
-      R = orthonormalize_block(U, MU, MB, c, 1e-2 * eps * eps * ref);
+      // The normalization from the projected block's own Gram matrix.
+      multiply(U, c, MB);
+      R = orthonormalize_rows(U, MB, c, 1e-2 * eps * eps * ref);
       if (qn > 0) {
-        Mat C2 = Q.leftCols(qn).transpose() * MU.leftCols(c);
-        U.leftCols(c).noalias() -= Q.leftCols(qn) * C2;
-        spmm(U, c, MU);
+        Mat C2 = project(U, MB, c, qn).topRows(qn);
+        subtract_from_rows(U, c, {{0, qn}}, C2);
+        multiply(U, c, MB);
         C.noalias() += C2 * R;
       }
       // U was M-normalized: a direction the second pass shrinks below 1e-3 was mostly round-off
       // along Q, and is dropped.
-      Mat R2 = orthonormalize_block(U, MU, MB, c, 1e-6);
+      Mat R2 = orthonormalize_rows(U, MB, c, 1e-6);
       R = R2 * R;
       ++r.second_passes;
       k = c;
       check_room();
-      Q.middleCols(qn, k) = U.leftCols(k);
-      MB.swap(MU);
+      normalize_into_basis(U, k, Mat::Identity(k, k), qn);  // MB = M U already
     } else if (k > 0) {
       check_room();
-      Q.middleCols(qn, k).noalias() = U.leftCols(c) * B;
+      normalize_into_basis(U, c, B, qn);
       const auto t_m = Clock::now();
-      Mop.apply(Q.col(qn).data(), MB.data(), k);
+      Mop.apply_rows(U, MB, k);
       t_multiply += since(t_m);
     }
     t_basis += since(t0) - (t_multiply - t_multiply0);
@@ -400,18 +498,32 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
   // (K − σM, M) on span(U) is free, since (K − σM) U = M V, so Uᵀ(K − σM)U = Uᵀ(M V).
   {
     const long f = std::min<long>(std::max<long>(1, o.start_factor) * b, cap);
-    std::mt19937_64 rng(o.seed);
-    std::normal_distribution<double> normal;
     long c = f;
-    if (f == b) {  // V and M V in the work blocks MU and MB (U = A V comes next)
-      for (long i = 0; i < n * f; ++i) MU.data()[i] = normal(rng);
-      spmm(MU, f, MB);
+    if (f == b) {  // V by rows in U (seeded per chunk, so the same on any thread count), M V in MB
+      constexpr long kChunks = 16;
+      detail::split_over_threads(kChunks, threads, [&](long c0, long c1) {
+        for (long ch = c0; ch < c1; ++ch) {
+          std::mt19937_64 rng(o.seed + unsigned(ch));
+          std::normal_distribution<double> normal;
+          const long i0 = n * f * ch / kChunks, i1 = n * f * (ch + 1) / kChunks;
+          for (long i = i0; i < i1; ++i) U[i] = normal(rng);
+        }
+      });
+      multiply(U, f, MB);
       solve(MB, f, U);
     } else {
+      std::mt19937_64 rng(o.seed);
+      std::normal_distribution<double> normal;
       Mat V(n, f), MV(n, f);
       for (long i = 0; i < V.size(); ++i) V.data()[i] = normal(rng);
-      spmm(V, f, MV);
-      solve(MV, f, V);  // V ← A V
+      auto t_m = Clock::now();
+      Mop.apply(V.data(), MV.data(), f);
+      t_multiply += since(t_m);
+      auto t_s = Clock::now();
+      shifted.solve_permuted_inplace(MV.data(), V.data(), f);  // V ← A V
+      t_solves += Clock::now() - t_s;
+      ++r.block_solves;
+      r.vector_solves += f;
       auto t0 = Clock::now();
       Mat& Uf = V;
       Mat MU_f(n, f);
@@ -428,7 +540,7 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
       Kw = 0.5 * (Kw + Kw.transpose());
       Eigen::SelfAdjointEigenSolver<Mat> es(Kw);
       c = std::min<long>(b, Kw.rows());
-      U.leftCols(c).noalias() = Wf * es.eigenvectors().leftCols(c);  // smallest λ − σ first
+      rows_of(U, c).noalias() = (Wf * es.eigenvectors().leftCols(c)).transpose();  // smallest λ − σ first
       t_basis += since(t0);
     }
     Mat C, R;
@@ -451,8 +563,8 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
       // Q_{p0:qn} = [Q_prev Q_blk].
       Mat C0 = Mat::Zero(qn, bc);
       if (q > p0) C0.middleRows(p0, q - p0) = H.block(q, p0, bc, q - p0).transpose();
-      C0.middleRows(q, bc).noalias() = MB.leftCols(bc).transpose() * U.leftCols(bc);
-      U.leftCols(bc).noalias() -= Q.middleCols(p0, qn - p0) * C0.middleRows(p0, qn - p0);
+      C0.middleRows(q, bc) = rows_inner(MB, U, bc);
+      subtract_from_rows(U, bc, {{p0, qn}}, C0);
       const double scale2 = C0.colwise().squaredNorm().maxCoeff();
       t_basis += since(t0);
       Mat C, R;
@@ -517,8 +629,8 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
 
   auto t_vectors0 = Clock::now();
   // The work blocks are done with; freed before the vectors are formed, which would otherwise
-  // be the run's memory peak (3 n b doubles: 384 MB at 1M DOFs).
-  for (Mat* w : {&MB, &U, &MU}) Mat().swap(*w);
+  // be the run's memory peak (2 n b doubles: 254 MB at 1M DOFs).
+  for (Mat* w : {&U_rows, &MB_rows}) Mat().swap(*w);
   r.theta = theta.head(want);
   r.vectors = Q.leftCols(q) * S.leftCols(want);
   if (o.polish && qn > q) {

@@ -206,6 +206,18 @@ void Factorization::solve_permuted_inplace(const double* b, double* x, long ncol
   impl_->solver->solve(b, x, ncols, detail::SupernodalSolver::Order::Factor);
 }
 
+void Factorization::solve_permuted_rows_inplace(double* xt, long ncols) const {
+  if (impl_->solver) {  // the factor's order (identity when CHOLMOD kept the natural one)
+    impl_->solver->solve_rows(xt, ncols);
+    return;
+  }
+  Eigen::Map<Eigen::MatrixXd> Xt(xt, ncols, n_);
+  const Eigen::MatrixXd B = Xt.transpose();
+  Eigen::MatrixXd X(n_, ncols);
+  solve_permuted_inplace(B.data(), X.data(), ncols);
+  Xt = X.transpose();
+}
+
 Eigen::MatrixXd Factorization::solve(const Eigen::MatrixXd& B) const {
   Eigen::MatrixXd X(B.rows(), B.cols());
   solve_inplace(B.data(), X.data(), B.cols());

@@ -88,7 +88,6 @@ void SupernodalSolver::solve(const double* b, double* x, long nrhs, Order order)
   std::lock_guard<std::mutex> lock(mutex_);  // one solve at a time: the buffers are shared
   const long n = n_;
   const int T = threads_;
-  const long nwork = std::max<long>(max_off_, 1) * nrhs;
   double* Y = y_.data(size_t(n * nrhs));
   const long* perm = order == Order::Dofs ? perm_ : nullptr;
   // Y(:, i) = b(P(i), :): permuted and transposed, on all threads (the reads of b are scattered
@@ -99,7 +98,25 @@ void SupernodalSolver::solve(const double* b, double* x, long nrhs, Order order)
       for (long c = 0; c < nrhs; ++c) Y[i * nrhs + c] = b[src + c * n];
     }
   });
+  sweeps(Y, nrhs);
+  split_over_threads(n, T, [&](long i0, long i1) {
+    for (long i = i0; i < i1; ++i) {
+      const long dst = perm ? perm[i] : i;
+      for (long c = 0; c < nrhs; ++c) x[dst + c * n] = Y[i * nrhs + c];
+    }
+  });
+}
 
+void SupernodalSolver::solve_rows(double* Y, long nrhs) const {
+  if (nrhs <= 0) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  sweeps(Y, nrhs);
+}
+
+// The forward and backward sweeps on Y (nrhs × n, the factor's order), in place.
+void SupernodalSolver::sweeps(double* Y, long nrhs) const {
+  const int T = threads_;
+  const long nwork = std::max<long>(max_off_, 1) * nrhs;
   // Forward: the subtrees in parallel, then the top.
   if (T > 1) {
     {
@@ -143,12 +160,6 @@ void SupernodalSolver::solve(const double* b, double* x, long nrhs, Order order)
     run(0);
     for (auto& th : pool) th.join();
   }
-  split_over_threads(n, T, [&](long i0, long i1) {
-    for (long i = i0; i < i1; ++i) {
-      const long dst = perm ? perm[i] : i;
-      for (long c = 0; c < nrhs; ++c) x[dst + c * n] = Y[i * nrhs + c];
-    }
-  });
 }
 
 }  // namespace flexrom::core::detail

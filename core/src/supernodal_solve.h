@@ -41,9 +41,13 @@ class SupernodalSolver {
   // Order::Factor: b and x are already in the factor's order (row k is DOF Perm[k]).
   enum class Order { Dofs, Factor };
   void solve(const double* b, double* x, long ncols, Order order = Order::Dofs) const;
+  // The same in place on right-hand sides already laid out as the sweeps use them: Y = Bᵀ
+  // (nrhs × n, column-major) in the factor's order. No gather, scatter or copy of Y.
+  void solve_rows(double* Y, long nrhs) const;
   int threads() const { return threads_; }
 
  private:
+  void sweeps(double* Y, long nrhs) const;
   void forward(long s, double* Y, double* top, long nrhs, double* work) const;
   void backward(long s, double* Y, long nrhs, double* work) const;
 

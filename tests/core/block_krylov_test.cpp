@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -162,6 +163,47 @@ TEST(BlockKrylov, SmallModelWithRestarts) {
   EXPECT_LT(sb.max_orthogonality_error, 1e-9);
 }
 
+// The rarer paths of the recurrence: a start block chosen from twice as many filtered vectors
+// (start_factor 2), and the second Gram–Schmidt pass, which a block whose columns the first
+// pass mostly removes takes (here: a Krylov space that runs out, M of rank 2 n). Each run
+// agrees with the dense solver and keeps its vectors M-orthonormal.
+TEST(BlockKrylov, WideStartAndSecondPassAgreeWithDense) {
+  long second_passes = 0;
+  for (long n : {20L, 34L}) {
+    for (int start_factor : {1, 2}) {
+      TwinChains t = twin_chains(n);
+      const double sigma = -10.0;
+      SparseMatrix full_K = SparseMatrix(t.K.selfadjointView<Eigen::Lower>());
+      core::Factorization f;
+      ASSERT_TRUE(f.factorize(SparseMatrix(full_K - sigma * t.M)).ok);
+      core::BlockKrylovOptions o;
+      o.n_eigen = 12;
+      o.block_size = 8;
+      o.start_factor = start_factor;
+      core::BlockKrylovResult r = core::block_krylov_eigen(f, t.M, o);
+      ASSERT_TRUE(r.converged) << "n " << n << ", start factor " << start_factor;
+      second_passes += r.second_passes;
+      // λ = σ + 1/θ against the dense solver's eigenvalues (two rigid-body roots at 0, then
+      // double elastic roots).
+      core::ModalOptions dense_options;
+      dense_options.method = core::ModalOptions::Method::Dense;
+      dense_options.n_modes = 12;
+      core::Modes dense;
+      ASSERT_TRUE(core::ModalSolver(dense_options).solve(t.K, t.M, dense).converged);
+      Eigen::VectorXd lambda = (sigma + r.theta.array().inverse()).matrix();
+      std::sort(lambda.data(), lambda.data() + lambda.size());
+      const double scale = dense.eigenvalues.maxCoeff();
+      for (long i = 0; i < 12; ++i)
+        EXPECT_NEAR(lambda[i], dense.eigenvalues[i], 1e-9 * scale)
+            << "n " << n << ", start factor " << start_factor << ", pair " << i;
+      Eigen::MatrixXd MX = core::SymmetricProduct(t.M)(r.vectors);
+      EXPECT_LT(max_abs_offdiag_identity(r.vectors.transpose() * MX), 1e-10);
+    }
+  }
+  // Measured: one second pass, in the run on 42 DOFs from a plain start.
+  EXPECT_GT(second_passes, 0) << "no run took the second Gram–Schmidt pass: the test no longer covers it";
+}
+
 TEST(BlockKrylov, OptionsValidate) {
   core::BlockKrylovOptions o;
   EXPECT_TRUE(o.validate().empty());
@@ -184,6 +226,11 @@ TEST(BlockKrylov, SymmetricProductOfLowerStorage) {
   Eigen::MatrixXd ref = full * X;
   EXPECT_LT((core::SymmetricProduct(t.K)(X) - ref).norm(), 1e-12 * ref.norm());
   EXPECT_LT((core::SymmetricProduct(full)(X) - ref).norm(), 1e-12 * ref.norm());
+  // Blocks stored by rows: (A X)ᵀ from Xᵀ.
+  const Eigen::MatrixXd Xt = X.transpose();
+  Eigen::MatrixXd Yt(7, t.dofs);
+  core::SymmetricProduct(t.K).apply_rows(Xt.data(), Yt.data(), 7);
+  EXPECT_LT((Yt.transpose() - ref).norm(), 1e-12 * ref.norm());
 }
 
 // A flat CBAR grillage with diagonals (8 neighbours per grid, the sparsity of a quadrilateral

@@ -112,4 +112,17 @@ TEST(Factorization, SolveInTheFactorsOrder) {
   for (long k = 0; k < A.rows(); ++k) diff = std::max(diff, (Xp.row(k) - X.row(p[size_t(k)])).cwiseAbs().maxCoeff());
   std::printf("|x_permuted - P x| = %.2e (|x| max %.2e)\n", diff, X.cwiseAbs().maxCoeff());
   EXPECT_LT(diff, 1e-13 * X.cwiseAbs().maxCoeff());
+  // The same right-hand sides stored by rows (7 × n), solved in place.
+  Eigen::MatrixXd Xt = Bp.transpose();
+  f.solve_permuted_rows_inplace(Xt.data(), 7);
+  EXPECT_LT((Xt.transpose() - Xp).cwiseAbs().maxCoeff(), 1e-13 * X.cwiseAbs().maxCoeff());
+  // And without the supernodal solver (CHOLMOD's own solve, transposed to columns and back).
+  core::FactorizationOptions one;
+  one.solve_threads = 1;
+  core::Factorization g;
+  ASSERT_TRUE(g.factorize(A, one).ok);
+  ASSERT_TRUE(g.permutation().empty());
+  Eigen::MatrixXd Yt = B.transpose();
+  g.solve_permuted_rows_inplace(Yt.data(), 7);
+  EXPECT_LT((Yt.transpose() - X).cwiseAbs().maxCoeff(), 1e-12 * X.cwiseAbs().maxCoeff());
 }

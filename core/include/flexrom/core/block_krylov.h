@@ -24,8 +24,10 @@
 // Each step: one block solve, two or three products with M, one block classical Gram–Schmidt
 // pass after the recurrence terms (a second one when the first cancelled): the inner products
 // with all of Q, the subtraction only over the columns whose component is above 1e-14.
-// Memory: Q, n × (basis + b) doubles, and three n × b work blocks, allocated once (a fresh
-// allocation of this size is mapped and zero-filled page by page by the kernel on every use).
+// Memory: Q, n × (basis + b) doubles by columns, and two work blocks of b × n doubles stored by
+// rows (the layout of the supernodal solve and of the sweep over M, so that neither transposes),
+// allocated once (a fresh allocation of this size is mapped and zero-filled page by page by the
+// kernel on every use).
 #include <Eigen/Dense>
 #include <functional>
 #include <string>
@@ -79,6 +81,9 @@ class SymmetricProduct {
   Eigen::MatrixXd operator()(const Eigen::MatrixXd& X) const;
   // Y (n × cols, column-major, not aliasing X) = A X, into storage the caller owns.
   void apply(const double* X, double* Y, long cols) const;
+  // The same on blocks stored by rows: Yt = (A X)ᵀ for Xt = Xᵀ (cols × n, column-major, the
+  // cols values of each row contiguous); one sweep over A with contiguous cols-vectors.
+  void apply_rows(const double* Xt, double* Yt, long cols) const;
 
  private:
   const SparseMatrix* A_;

@@ -63,6 +63,11 @@ class Factorization {
   // X = A⁻¹ B with B and X in the factor's order: row k is DOF permutation()[k]. An eigensolver
   // that keeps its vectors in that order saves the two scattered permutations of every solve.
   void solve_permuted_inplace(const double* b, double* x, long ncols) const;
+  // The same with the right-hand sides stored by rows, in place: xt is ncols × n, column-major
+  // (the ncols values of each row of the factor's order contiguous), as the supernodal sweeps
+  // use them, so the solve neither gathers, scatters nor copies them. Without the supernodal
+  // solver the block is transposed to columns and back.
+  void solve_permuted_rows_inplace(double* xt, long ncols) const;
 
  private:
   struct Impl;

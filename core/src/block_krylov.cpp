@@ -170,22 +170,36 @@ std::string BlockKrylovOptions::validate() const {
   return {};
 }
 
+// The vectors by rows (Xᵀ, transposed once), so that both products are single sweeps with
+// contiguous c-vectors and the norms one pass over KXᵀ and MXᵀ, accumulated across the c modes.
 Eigen::VectorXd eigen_residuals(const SparseMatrix& K, const SparseMatrix& M, const Eigen::MatrixXd& X,
-                                const Eigen::VectorXd& lambda, double sigma) {
-  Eigen::MatrixXd KX = SymmetricProduct(K)(X);
-  Eigen::MatrixXd MX = SymmetricProduct(M)(X);
+                                const Eigen::VectorXd& lambda, double sigma, Eigen::MatrixXd* mass_gram) {
+  const long n = X.rows(), c = X.cols();
+  const Eigen::MatrixXd Xt = X.transpose();
+  Eigen::MatrixXd KXt(c, n), MXt(c, n);
+  SymmetricProduct(K).apply_rows(Xt.data(), KXt.data(), c);
+  SymmetricProduct(M).apply_rows(Xt.data(), MXt.data(), c);
+  if (mass_gram) *mass_gram = Xt * MXt.transpose();
+  Eigen::ArrayXd r2 = Eigen::ArrayXd::Zero(c), k2 = Eigen::ArrayXd::Zero(c), x2 = Eigen::ArrayXd::Zero(c);
+  const Eigen::ArrayXd l = lambda.array();
+  for (long j = 0; j < n; ++j) {
+    const auto kx = KXt.col(j).array();
+    r2 += (kx - l * MXt.col(j).array()).square();
+    k2 += kx.square();
+    x2 += Xt.col(j).array().square();
+  }
   double nk = -1, nm = -1;
-  Eigen::VectorXd res(X.cols());
-  for (long i = 0; i < X.cols(); ++i) {
-    double r = (KX.col(i) - lambda[i] * MX.col(i)).norm();
+  Eigen::VectorXd res(c);
+  for (long i = 0; i < c; ++i) {
+    const double r = std::sqrt(r2[i]);
     if (std::abs(lambda[i]) > 10 * std::abs(sigma)) {
-      res[i] = r / KX.col(i).norm();
+      res[i] = r / std::sqrt(k2[i]);
     } else {
       if (nk < 0) {
         nk = norm1(K);
         nm = norm1(M);
       }
-      res[i] = r / ((nk + std::abs(lambda[i]) * nm) * X.col(i).norm());
+      res[i] = r / ((nk + std::abs(lambda[i]) * nm) * std::sqrt(x2[i]));
     }
   }
   return res;

@@ -226,8 +226,8 @@ ModalSummary ModalSolver::solve(const SparseMatrix& K, const SparseMatrix& M, Mo
   modes.frequencies_hz = modes.eigenvalues.unaryExpr(hz);
   // Residuals (block_krylov.h: eigen_residuals) and M-orthonormality.
   auto t_check = std::chrono::steady_clock::now();
-  modes.residuals = eigen_residuals(K, M, modes.shapes, modes.eigenvalues, s.shift);
-  Eigen::MatrixXd G = modes.shapes.transpose() * SymmetricProduct(M)(modes.shapes);
+  Eigen::MatrixXd G;
+  modes.residuals = eigen_residuals(K, M, modes.shapes, modes.eigenvalues, s.shift, &G);
   s.check_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_check).count();
   s.max_residual = modes.size() ? modes.residuals.maxCoeff() : 0;
   s.max_orthogonality_error =

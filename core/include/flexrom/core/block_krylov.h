@@ -94,8 +94,9 @@ class SymmetricProduct {
 //   ‖Kφ − λMφ‖ / ‖Kφ‖ for elastic modes, and for near-zero ones (|λ| ≤ 10|σ|, rigid-body
 //   modes, where ‖Kφ‖ is itself round-off) the normwise backward error
 //   ‖Kφ − λMφ‖ / ((‖K‖₁ + |λ| ‖M‖₁) ‖φ‖).
+// With mass_gram, also Xᵀ M X (from the same product with M).
 Eigen::VectorXd eigen_residuals(const SparseMatrix& K, const SparseMatrix& M, const Eigen::MatrixXd& X,
-                                const Eigen::VectorXd& lambda, double sigma);
+                                const Eigen::VectorXd& lambda, double sigma, Eigen::MatrixXd* mass_gram = nullptr);
 
 // `shifted` factorizes K − σM. The result holds n_eigen pairs when converged (fewer when the
 // Krylov space of the start block is exhausted first: converged stays true if all it holds do).

@@ -318,14 +318,15 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
       Eigen::Map<Mat>(Ut + j0 * c, c, w) -= tile.transpose();
     });
   };
-  // Q_{col:col+k} = U B, k = B.cols() ≤ c, and U ← U B by rows (k × n, in place): ascending chunks
-  // (the k-row result of a chunk lands at or before its own c-row input, so unread values are
-  // never overwritten; with k = c the chunks are independent and run in parallel).
-  auto normalize_into_basis = [&](double* Ut, long c, const Mat& B, long col) {
+  // U ← U B by rows, k = B.cols() ≤ c (k × n, in place), and with store_at ≥ 0 also
+  // Q_{store_at:store_at+k} = U B. Ascending chunks: the k-row result of a chunk lands at or
+  // before its own c-row input, so unread values are never overwritten; with k = c the chunks are
+  // independent and run in parallel.
+  auto transform = [&](double* Ut, long c, const Mat& B, long store_at = -1) {
     const long k = B.cols();
     over_chunks(k == c, [&](long j0, long w, Mat& tile) {
       tile.noalias() = Eigen::Map<const Mat>(Ut + j0 * c, c, w).transpose() * B;
-      Q.block(j0, col, w, k) = tile;
+      if (store_at >= 0) Q.block(j0, store_at, w, k) = tile;
       Eigen::Map<Mat>(Ut + j0 * k, k, w) = tile.transpose();
     });
   };
@@ -363,14 +364,6 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
       auto MUc = Eigen::Map<const Mat>(MUt + j0 * c, c, w);
       if (qn > 0) acc.topRows(qn).noalias() += Q.block(j0, 0, w, qn).transpose() * MUc.transpose();
       acc.bottomRows(c).noalias() += Eigen::Map<const Mat>(Ut + j0 * c, c, w) * MUc.transpose();
-    });
-  };
-  // U ← U B by rows, in place (the same without storing into Q).
-  auto transform = [&](double* Ut, long c, const Mat& B) {
-    const long k = B.cols();
-    over_chunks(k == c, [&](long j0, long w, Mat& tile) {
-      tile.noalias() = Eigen::Map<const Mat>(Ut + j0 * c, c, w).transpose() * B;
-      Eigen::Map<Mat>(Ut + j0 * k, k, w) = tile.transpose();
     });
   };
   // M-orthonormalizes the c vectors U within themselves (MU = M U by rows alongside), as
@@ -494,10 +487,10 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
       ++r.second_passes;
       k = c;
       check_room();
-      normalize_into_basis(U, k, Mat::Identity(k, k), qn);  // MB = M U already
+      transform(U, k, Mat::Identity(k, k), qn);  // into Q as it is; MB = M U already
     } else if (k > 0) {
       check_room();
-      normalize_into_basis(U, c, B, qn);
+      transform(U, c, B, qn);  // normalized, and into Q
       const auto t_m = Clock::now();
       Mop.apply_rows(U, MB, k);
       t_multiply += since(t_m);

@@ -13,8 +13,11 @@
 // the benchmark holds, four runs each gave 13.9-19.3 s with the parallel first touch and
 // 15.0-17.6 s without (means 16.35 and 16.34 s): it pays when the process holds more. Writing
 // 1.4 GiB of fresh memory (a test program) took 0.34-0.45 s on two threads with 0.1 GiB held and
-// 2.6-3.5 s with 4 GiB held; paging the Lanczos basis in on a second thread beside CHOLMOD's
-// single-threaded analysis slowed the analysis by more than it saved (tools/bench/README.md). So:
+// 2.6-3.5 s with 4 GiB held: what costs is memory beyond what the VM has recently had in use
+// (2-4 GiB in later runs; 0.5 GiB in 1.6-2.3 s beyond it, 0.17-0.29 s within it, MAP_POPULATE
+// no cheaper), so a smaller peak is the only real saving. Paging the Lanczos basis in on a
+// second thread beside CHOLMOD's single-threaded analysis slowed the analysis by more than it
+// saved (tools/bench/README.md). So:
 //   - the buffers that live through a solve (the factor, the Lanczos basis) are first touched
 //     in parallel where they are allocated;
 //   - buffers a loop needs on every pass are allocated once (Scratch) instead of per call,

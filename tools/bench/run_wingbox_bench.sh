@@ -7,7 +7,7 @@
 #   CalculiX    ccx on the same mesh (S4 shells + B31 beams, *FREQUENCY 20), wall and peak RSS
 #   scipy       eigsh shift-invert with CHOLMOD (scikit-sparse) on flexrom's exported K and M
 # and prints one table (wingbox_table.py): wall, peak memory, first three frequencies of each,
-# for flexrom also factorization, right-hand sides, block solves, lower bound and the ratio.
+# for flexrom also factorization, right-hand sides, block solves and their time, lower bound and the ratio.
 #
 #   tools/bench/run_wingbox_bench.sh
 #

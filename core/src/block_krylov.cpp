@@ -638,21 +638,25 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
   // The work blocks are done with; freed before the vectors are formed, which would otherwise
   // be the run's memory peak (2 n b doubles: 254 MB at 1M DOFs).
   for (Mat* w : {&U_rows, &MB_rows}) Mat().swap(*w);
+  // The Ritz vectors X = Q_{0:q} S, purified with the newest block, x ← A x / θ = x + Q_new P
+  // with P = Rb / θ (‖x‖²_M becomes 1 + ‖P‖², as Q_new ⟂_M Q, and is scaled back to 1): formed as
+  // Q_{0:qn} W a chunk of rows at a time and written straight into DOF order.
   r.theta = theta.head(want);
-  r.vectors = Q.leftCols(q) * S.leftCols(want);
-  if (o.polish && qn > q) {
-    // x ← A x / θ = x + Q_new Rb / θ; ‖x‖²_M becomes 1 + ‖Rb‖²/θ² (Q_new ⟂_M Q).
-    Mat P = Rb.leftCols(want) * r.theta.cwiseInverse().asDiagonal();
-    r.vectors.noalias() += Q.middleCols(q, qn - q) * P;
-    for (long i = 0; i < want; ++i) r.vectors.col(i) /= std::sqrt(1 + P.col(i).squaredNorm());
+  const bool purify = o.polish && qn > q;
+  Mat W = Mat::Zero(purify ? qn : q, want);
+  W.topRows(q) = S.leftCols(want);
+  if (purify) {
+    W.bottomRows(qn - q) = Rb.leftCols(want) * r.theta.cwiseInverse().asDiagonal();
+    for (long i = 0; i < want; ++i) W.col(i) /= std::sqrt(1 + W.col(i).tail(qn - q).squaredNorm());
   }
-  if (!perm.empty()) {
-    Mat().swap(Q);  // done with; the copy in DOF order would otherwise raise the peak
-    Mat V(n, r.vectors.cols());
-    for (long j = 0; j < V.cols(); ++j)
-      for (long k = 0; k < n; ++k) V(perm[size_t(k)], j) = r.vectors(k, j);
-    r.vectors.swap(V);
-  }
+  r.vectors.resize(n, want);
+  over_chunks(true, [&](long j0, long w, Mat& tile) {
+    tile.noalias() = Q.block(j0, 0, w, W.rows()) * W;
+    if (perm.empty())
+      r.vectors.middleRows(j0, w) = tile;
+    else
+      for (long i = 0; i < w; ++i) r.vectors.row(perm[size_t(j0 + i)]) = tile.row(i);
+  });
   t_basis += since(t_vectors0);
   r.solve_seconds = t_solves.count();
   r.multiply_seconds = t_multiply;

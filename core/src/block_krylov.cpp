@@ -491,9 +491,7 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
     } else if (k > 0) {
       check_room();
       transform(U, c, B, qn);  // normalized, and into Q
-      const auto t_m = Clock::now();
-      Mop.apply_rows(U, MB, k);
-      t_multiply += since(t_m);
+      multiply(U, k, MB);
     }
     t_basis += since(t0) - (t_multiply - t_multiply0);
     return k;
@@ -506,33 +504,29 @@ BlockKrylovResult block_krylov_eigen(const Factorization& shifted, const SparseM
   {
     const long f = std::min<long>(std::max<long>(1, o.start_factor) * b, cap);
     long c = f;
-    if (f == b) {  // V by rows in U (seeded per chunk, so the same on any thread count), M V in MB
+    // f random vectors by rows into X, seeded per chunk (the same on any thread count).
+    auto random_rows = [&](double* X) {
       constexpr long kChunks = 16;
       detail::split_over_threads(kChunks, threads, [&](long c0, long c1) {
         for (long ch = c0; ch < c1; ++ch) {
           std::mt19937_64 rng(o.seed + unsigned(ch));
           std::normal_distribution<double> normal;
           const long i0 = n * f * ch / kChunks, i1 = n * f * (ch + 1) / kChunks;
-          for (long i = i0; i < i1; ++i) U[i] = normal(rng);
+          for (long i = i0; i < i1; ++i) X[i] = normal(rng);
         }
       });
+    };
+    if (f == b) {  // V by rows in U, M V in MB, then U = A V
+      random_rows(U);
       multiply(U, f, MB);
       solve(MB, f, U);
     } else {
-      std::mt19937_64 rng(o.seed);
-      std::normal_distribution<double> normal;
-      Mat V(n, f), MV(n, f);
-      for (long i = 0; i < V.size(); ++i) V.data()[i] = normal(rng);
-      auto t_m = Clock::now();
-      Mop.apply(V.data(), MV.data(), f);
-      t_multiply += since(t_m);
-      auto t_s = Clock::now();
-      shifted.solve_permuted_inplace(MV.data(), V.data(), f);  // V ← A V
-      t_solves += Clock::now() - t_s;
-      ++r.block_solves;
-      r.vector_solves += f;
+      Mat Vt(f, n), MVt(f, n);
+      random_rows(Vt.data());
+      multiply(Vt.data(), f, MVt.data());
+      solve(MVt.data(), f, Vt.data());  // Vt ← (A V)ᵀ
       auto t0 = Clock::now();
-      Mat& Uf = V;
+      const Mat Uf = Vt.transpose(), MV = MVt.transpose();
       Mat MU_f(n, f);
       Mop.apply(Uf.data(), MU_f.data(), f);
       Mat GK = Uf.transpose() * MV, GM = Uf.transpose() * MU_f;

@@ -1,6 +1,6 @@
 #pragma once
-// One BLAS thread for a scope (private to core; defined in subtree_schedule.cpp). Kept apart from
-// blas.h so that files compiled with Eigen's BLAS declarations (EIGEN_USE_BLAS) can use it.
+// Private to core, defined in subtree_schedule.cpp. Kept apart from blas.h so that files compiled
+// with Eigen's BLAS declarations (EIGEN_USE_BLAS) can use it.
 
 namespace flexrom::core::detail {
 

@@ -49,7 +49,7 @@ seeds() {  # target dir
     surface_fluent)
       cp "$fixtures"/fluent_*.txt "$d"/ ;;
     surface_hdf5)
-      "$here/build/tools/fuzz/flexrom_fuzz_make_seeds" "$fixtures" "$d"
+      "$here/build/tools/fuzz/flexrom_fuzz_make_seeds" "$fixtures" "$d" ;;
     toml)
       cp "$here"/tools/fuzz/seeds/*.toml "$fixtures"/synth.toml "$d"/ ;;
     reduced_model)

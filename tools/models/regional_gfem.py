@@ -1248,9 +1248,20 @@ class Builder:
     def station_sets(self):
         d = self.d
         out = {}
+        # a station holds only grids of its member's own elements (the GFEM-to-beam reduction
+        # fits the member's own section: the side-of-body rib is the fuselage's, the tailplane's
+        # centre rib the right half's)
+        own = {}
+        pid_member = d.prop_member
+        for eid, pid, g in d.shells:
+            own.setdefault(pid_member[pid], set()).update(g)
+        for cards in (d.bars, d.beams, d.rods):
+            for e in cards:
+                own.setdefault(pid_member[e[1]], set()).update(e[2:4])
 
         def put(member, k, grids, point):
             sid = SET_BASE + 1000 * (MEMBERS.index(member) + 1) + k
+            grids = [g for g in grids if g in own[member]]
             d.set1(sid, grids)
             out.setdefault(member, []).append((sid, point))
         # fuselage: every grid of the fuselage member at the ring's x (skin, floor, centre box)
@@ -1277,7 +1288,7 @@ class Builder:
                     put(mem, k, grids, (ea[0], side * y, ea[2]))
                     k += 1
             wl = w["winglet"]
-            for t in sorted(wl["ribs"]):
+            for t in sorted(wl["ribs"])[-1:]:  # the winglet as one segment: wing tip rib to its tip rib
                 grids = set(g for col in wl["ribs"][t] for g in col)
                 xl, cen, _, _ = wl["secs"][t]
                 put(mem, k, grids, (xl[0] + 0.5 * (xl[-1] - xl[0]), side * cen[1], cen[2]))

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <set>
 
 #include "flexrom/core/errors.h"
 
@@ -56,12 +57,15 @@ Partition partition(const core::ReducedSystem& a, const std::vector<DofRef>& bou
   return p;
 }
 
-Eigen::MatrixXd interior_unit_loads(const Component& c, const Partition& p, const std::vector<DofRef>& dofs) {
+Eigen::MatrixXd interior_unit_loads(const Component& c, const Partition& p, const std::vector<DofRef>& dofs,
+                                    const std::string& what, std::vector<char>* loaded) {
   RowMajorSparse T = c.a.T;
   std::vector<Eigen::VectorXd> cols;
-  for (const auto& d : dofs) {
+  if (loaded) loaded->assign(dofs.size(), 0);
+  for (size_t k = 0; k < dofs.size(); ++k) {
+    const DofRef& d = dofs[k];
     long gi = c.g.gset.index(d);
-    if (gi < 0) throw InputError(fmt::format("residual vector DOF GRID {} component {} is not in the model", d.grid, d.component));
+    if (gi < 0) throw InputError(fmt::format("{} GRID {} component {} is not in the model", what, d.grid, d.component));
     Eigen::VectorXd f = Eigen::VectorXd::Zero(p.n_interior());
     bool any = false, on_boundary = false;
     for (RowMajorSparse::InnerIterator it(T, gi); it; ++it) {
@@ -73,15 +77,34 @@ Eigen::MatrixXd interior_unit_loads(const Component& c, const Partition& p, cons
         any = true;
       }
     }
-    if (!any && !on_boundary)
-      throw InputError(fmt::format("residual vector DOF GRID {} component {} is constrained (SPC or AUTOSPC): a load "
-                                   "there does nothing",
-                                   d.grid, d.component));
+    if (!any && !on_boundary && !loaded)
+      throw InputError(fmt::format("{} GRID {} component {} is {}: a load there does nothing", what, d.grid,
+                                   d.component, not_independent_because(c, d)));
     if (any) cols.push_back(f);
+    if (any && loaded) (*loaded)[k] = 1;
   }
   Eigen::MatrixXd F(p.n_interior(), long(cols.size()));
   for (size_t k = 0; k < cols.size(); ++k) F.col(long(k)) = cols[k];
   return F;
+}
+
+void grid_status(const Component& c, const Partition& p, ReducedModel& r) {
+  using S = ReducedModel::DofStatus;
+  RowMajorSparse T = c.a.T;
+  const std::set<DofRef> autospc(c.a.summary.autospc.begin(), c.a.summary.autospc.end());
+  for (auto& [grid, info] : r.grids)
+    for (int k = 1; k <= 6; ++k) {
+      S& s = info.status[size_t(k - 1)];
+      long ai = c.a.aset.index(grid, k), gi = c.g.gset.index(grid, k);
+      if (ai >= 0)
+        s = p.is_boundary[size_t(ai)] ? S::Boundary : S::Condensed;
+      else if (gi < 0)
+        s = S::Unknown;
+      else if (autospc.count({grid, k}))
+        s = S::Singular;
+      else  // dependent on an RBE2/RBE3 (a row of T) or held by SPC/PS (a zero row)
+        s = T.row(gi).nonZeros() > 0 ? S::Condensed : S::Held;
+    }
 }
 
 void recovery_rows(const Component& c, const Partition& p, const Eigen::MatrixXd& psi, const Eigen::MatrixXd& phi_all,

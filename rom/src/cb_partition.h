@@ -3,6 +3,7 @@
 // pieces of the reduction that work row by row on the constraint transformation u_g = T u_a:
 // unit loads for residual vectors and recovery rows (METHODS.md §2).
 #include <Eigen/Dense>
+#include <array>
 #include <vector>
 
 #include "flexrom/rom/craig_bampton.h"
@@ -24,8 +25,15 @@ struct Partition {
 Partition partition(const core::ReducedSystem& a, const std::vector<DofRef>& boundary);
 
 // Interior parts of unit loads at g-set DOFs (one column each, f_a = Tᵀ e_g); loads that act only
-// on boundary DOFs have no interior part and are skipped. A DOF removed by SPC is an error.
-Eigen::MatrixXd interior_unit_loads(const Component& c, const Partition& p, const std::vector<DofRef>& dofs);
+// on boundary DOFs have no interior part and are skipped. A DOF where a load does nothing
+// (removed by SPC or AUTOSPC) is an InputError that names it as `what` ("residual vector DOF"),
+// unless `loaded` is given: it then says, per DOF, whether it got a column (1) or not (0).
+Eigen::MatrixXd interior_unit_loads(const Component& c, const Partition& p, const std::vector<DofRef>& dofs,
+                                    const std::string& what, std::vector<char>* loaded = nullptr);
+
+// What the reduction does with each of a grid's six components (ReducedModel::DofStatus):
+// boundary, interior or dependent (condensed), SPC/PS (held) or AUTOSPC (singular).
+void grid_status(const Component& c, const Partition& p, ReducedModel& r);  // every grid of r.grids
 
 // Rows of T_g · [[I, 0], [Ψ, Φ_all]] for all six components of each grid (boundary and interior
 // coordinates in the reduced order); fills r.output_dofs and r.recovery.

@@ -58,16 +58,26 @@ std::vector<StaticCheck> check_static(const Component& c, const std::vector<cons
   std::vector<StaticCheck> out(models.size());
 
   // Full model, once for all reduced models: the held DOFs play the "boundary" of a partition.
+  // The force's components at translations that are held (SPC, GRID PS, AUTOSPC, or the held
+  // boundary) go straight into the supports, in the full model as in the reduced one (whose
+  // recovery rows there are zero or held coordinates): only the others load the interior.
   Partition p = partition(c.a, held);
-  Eigen::MatrixXd unit = interior_unit_loads(c, p, loaded);
-  if (unit.cols() != 3) throw InputError(fmt::format("static check: GRID {} is held; load another grid", o.load_grid));
+  std::vector<char> acts;
+  Eigen::MatrixXd unit = interior_unit_loads(c, p, loaded, "static check: load", &acts);
+  if (unit.cols() == 0)
+    throw InputError(fmt::format("static check: a force at GRID {} does nothing: none of its translations is free "
+                                 "(each is held by SPC, GRID PS or AUTOSPC, or is a held boundary DOF)",
+                                 o.load_grid));
+  Eigen::VectorXd f_acting(unit.cols());
+  for (long k = 0, col = 0; k < 3; ++k)
+    if (acts[size_t(k)]) f_acting[col++] = f3[k];
   core::Factorization factor;
   core::FactorizationSummary fs = factor.factorize(p.K_ii, o.factorization);
   if (!fs.ok) {
     for (auto& sc : out) sc.message = "the stiffness without the held DOFs is singular: they do not hold the component";
     return out;
   }
-  Eigen::VectorXd u_f = factor.solve(Eigen::MatrixXd(unit * f3));
+  Eigen::VectorXd u_f = factor.solve(Eigen::MatrixXd(unit * f_acting));
   Eigen::VectorXd u_a = Eigen::VectorXd::Zero(c.a.aset.size());
   for (long k = 0; k < p.n_interior(); ++k) u_a[p.interior[size_t(k)]] = u_f[k];
   Eigen::VectorXd u_g = c.a.T * u_a;

@@ -36,7 +36,11 @@ double hz(double lambda) { return std::copysign(std::sqrt(std::abs(lambda)), lam
 // and low modes to round-off and the largest λ resolved (θ/θ_max = |σ|/λ). The low λ stay accurate
 // when M_r is nearly singular (boundary DOFs that carry almost no mass, such as the drilling
 // rotations of flat shells), where a Cholesky factor of M_r (Eigen's generalized solver) loses them
-// to round-off. False when K_r − σM_r is not positive definite or M_r is singular (some θ ≤ 0).
+// to round-off. Directions without mass (M_r z = 0: θ = 0, an infinite λ; boundary rotations of a
+// plate whose constraint modes move no mass, e.g. at a grid between two held edges) are no modes
+// and are left out, as the core's dense modes leave them out: θ ≤ 1e-14 θ_max (round-off of the
+// dense eigensolver) is such a direction, and Z has n − (their number) columns. False when
+// K_r − σM_r is not positive definite.
 bool reduced_modes(const Mat& K, const Mat& M, double lambda1, Vec& lambda, Mat& Z) {
   const long n = K.rows();
   double sigma = -1.0;
@@ -56,10 +60,13 @@ bool reduced_modes(const Mat& K, const Mat& M, double lambda1, Vec& lambda, Mat&
   Mat Li = llt.matrixL().solve(Mat::Identity(n, n));
   Mat C = Li * M * Li.transpose();
   Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (C + C.transpose()));
-  if (es.info() != Eigen::Success || !(es.eigenvalues().minCoeff() > 0)) return false;
-  lambda.resize(n);
-  Z.resize(n, n);
-  for (long k = 0; k < n; ++k) {
+  if (es.info() != Eigen::Success || !(es.eigenvalues().maxCoeff() > 0)) return false;
+  const double theta_max = es.eigenvalues().maxCoeff();
+  long m = 0;
+  while (m < n && es.eigenvalues()[n - 1 - m] > 1e-14 * theta_max) ++m;
+  lambda.resize(m);
+  Z.resize(n, m);
+  for (long k = 0; k < m; ++k) {
     const long i = n - 1 - k;  // θ descending = λ ascending
     lambda[k] = sigma + 1.0 / es.eigenvalues()[i];
     Vec z = Li.transpose() * es.eigenvectors().col(i);
@@ -202,6 +209,30 @@ std::vector<DofRef> grid_dofs(const core::ReducedSystem& a, const core::Structur
   return out;
 }
 
+std::string not_independent_because(const Component& c, const DofRef& d) {
+  if (c.a.aset.index(d) >= 0) return {};
+  auto g = c.model.grids.find(d.grid);
+  if (g == c.model.grids.end() || d.component < 1 || d.component > 6 || c.g.gset.index(d) < 0)
+    return "not in the model";
+  const char ch = char('0' + d.component);
+  if (g->second.ps.find(ch) != std::string::npos)
+    return fmt::format("held by GRID {} PS={} ({})", d.grid, g->second.ps, g->second.where.str());
+  for (const auto& [id, e] : c.model.rbe2s)
+    if (e.cm.find(ch) != std::string::npos && std::find(e.gm.begin(), e.gm.end(), d.grid) != e.gm.end())
+      return fmt::format("dependent on RBE2 {} ({})", id, e.where.str());
+  for (const auto& [id, e] : c.model.rbe3s) {
+    bool dep = e.um.empty() ? e.refgrid == d.grid && e.refc.find(ch) != std::string::npos : false;
+    for (const auto& [grid, comps] : e.um) dep |= grid == d.grid && comps.find(ch) != std::string::npos;
+    if (dep) return fmt::format("dependent on RBE3 {} ({})", id, e.where.str());
+  }
+  if (std::find(c.a.summary.autospc.begin(), c.a.summary.autospc.end(), d) != c.a.summary.autospc.end())
+    return "removed by AUTOSPC (no stiffness there)";
+  for (const auto& e : c.model.spcs)
+    if (e.grid == d.grid && e.components.find(ch) != std::string::npos)
+      return fmt::format("held by SPC set {} ({})", e.sid, e.where.str());
+  return "constrained";
+}
+
 std::vector<DofRef> loadable_dofs(const core::ReducedSystem& a, const core::StructuralMatrices& g,
                                   const std::vector<int>& grids) {
   Eigen::SparseMatrix<double, Eigen::RowMajor, long> T = a.T;
@@ -225,6 +256,11 @@ ReducedModel craig_bampton(const Component& c, const CraigBamptonOptions& o, Cra
   };
 
   // 1. Partition the a-set into boundary and interior (cb_partition.h).
+  for (const auto& d : o.boundary)
+    if (auto why = not_independent_because(c, d); !why.empty())
+      throw InputError(fmt::format("Craig–Bampton: boundary DOF GRID {} component {} is not an independent DOF of the "
+                                   "component: {}",
+                                   d.grid, d.component, why));
   Partition p = partition(c.a, o.boundary);
   s.n_aset = c.a.aset.size();
   s.n_boundary = p.n_boundary();
@@ -309,7 +345,7 @@ ReducedModel craig_bampton(const Component& c, const CraigBamptonOptions& o, Cra
   //    boundary DOF needs none: the constraint modes carry it exactly).
   t = std::chrono::steady_clock::now();
   step("residual vectors");
-  Mat F_i = interior_unit_loads(c, p, o.resvec);
+  Mat F_i = interior_unit_loads(c, p, o.resvec, "Craig–Bampton: residual vector DOF");
   ResidualVectors rv = residual_vectors(p, factor, F_i, modes.phi, o.resvec_drop);
   s.resvec_seconds = seconds_since(t);
   s.n_resvec = rv.X.cols();
@@ -359,20 +395,22 @@ ReducedModel craig_bampton(const Component& c, const CraigBamptonOptions& o, Cra
     step("orthogonalization");
     Vec lambda;
     if (!reduced_modes(r.K, r.M, modes.lambda.size() ? modes.lambda.minCoeff() : 0.0, lambda, r.orthogonal_basis)) {
-      s.message = "orthogonalization: the reduced mass matrix is not positive definite";
+      s.message = "orthogonalization: K_r - sigma M_r is not positive definite";
       return {};
     }
     r.orthogonal_hz = lambda.unaryExpr(&hz);
   }
   s.reduce_seconds = seconds_since(t);
 
-  for (const auto& co : r.coordinates)
-    if (co.kind == ReducedModel::Kind::Boundary) r.grids[co.dof.grid] = {};
-  for (const auto& d : r.output_dofs) r.grids[d.grid] = {};
-  for (auto& [id, info] : r.grids) {
-    const core::Grid& g = c.model.grids.at(id);
-    info = {g.x, g.cd};
+  // Every grid of the component (not only the boundary and output grids): its position, system
+  // and what the reduction did with its six components, so that an assembly can tell a grid this
+  // component condensed whole (no ASET there) from one it does not have.
+  for (const auto& [id, g] : c.model.grids) {
+    ReducedModel::GridInfo& info = r.grids[id];
+    info.x = g.x;
+    info.cd = g.cd;
   }
+  grid_status(c, p, r);
   r.provenance["source"] = c.model.source;
   r.provenance["producer"] = "flexrom reduce cb";
   r.provenance["method"] = "Craig-Bampton (METHODS.md 2)";

@@ -16,6 +16,15 @@ std::vector<DofRef> ReducedModel::boundary_dofs() const {
   return out;
 }
 
+std::vector<int> ReducedModel::boundary_grids() const {
+  std::vector<int> out;
+  for (const auto& c : coordinates)
+    if (c.kind == Kind::Boundary) out.push_back(c.dof.grid);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 core::DofMap ReducedModel::dof_map() const {
   std::vector<DofRef> d;
   d.reserve(coordinates.size());

@@ -15,6 +15,37 @@ namespace {
 constexpr const char* kFormat = "flexrom reduced model 1";
 
 Eigen::VectorXd as_vector(const Eigen::MatrixXd& m) { return Eigen::Map<const Eigen::VectorXd>(m.data(), m.size()); }
+
+using DofStatus = ReducedModel::DofStatus;
+
+// /grids/dof_status, or (a file written before it) the status inferred from what the file has:
+// a boundary coordinate is Boundary; a grid with recovery rows has a zero row where the
+// component held the DOF (T's row is zero) and a non-zero one where it condensed it.
+void read_dof_status(const core::H5Reader& h5, const std::string& path, const std::vector<long>& gid, ReducedModel& r) {
+  if (h5.exists("/grids/dof_status")) {
+    auto st = h5.integers("/grids/dof_status");
+    if (st.size() != 6 * gid.size())
+      throw InputError(fmt::format("{}: /grids/dof_status has {} entries, not 6 per grid ({})", path, st.size(),
+                                   6 * gid.size()));
+    for (size_t i = 0; i < gid.size(); ++i)
+      for (size_t k = 0; k < 6; ++k) {
+        long v = st[6 * i + k];
+        if (v < -1 || v > 3)
+          throw InputError(fmt::format("{}: /grids/dof_status[{}] = {} is not -1, 0, 1, 2 or 3", path, 6 * i + k, v));
+        r.grids[int(gid[i])].status[k] = DofStatus(v);
+      }
+    return;
+  }
+  for (auto& [id, info] : r.grids)
+    for (int k = 1; k <= 6; ++k) {
+      long row = r.output_row({id, k});
+      if (row >= 0) info.status[size_t(k - 1)] = r.recovery.row(row).any() ? DofStatus::Condensed : DofStatus::Held;
+    }
+  for (const auto& c : r.coordinates)
+    if (c.kind == ReducedModel::Kind::Boundary && r.grids.count(c.dof.grid) && c.dof.component >= 1 &&
+        c.dof.component <= 6)
+      r.grids[c.dof.grid].status[size_t(c.dof.component - 1)] = DofStatus::Boundary;
+}
 }  // namespace
 
 void write_reduced_model(const ReducedModel& r, const std::string& path) {
@@ -39,17 +70,19 @@ void write_reduced_model(const ReducedModel& r, const std::string& path) {
   h5.write("/recovery/matrix", r.recovery.rows() ? r.recovery : Eigen::MatrixXd(0, r.size()));
   h5.write("/recovery/node_id", onode);
   h5.write("/recovery/component", ocomp);
-  std::vector<long> gid, gcd;
+  std::vector<long> gid, gcd, gstatus;
   Eigen::MatrixXd gx(long(r.grids.size()), 3);
   long k = 0;
   for (const auto& [g, info] : r.grids) {
     gid.push_back(g);
     gcd.push_back(info.cd);
     gx.row(k++) = info.x.transpose();
+    for (DofStatus st : info.status) gstatus.push_back(long(st));
   }
   h5.write("/grids/id", gid);
   h5.write("/grids/cd", gcd);
   h5.write("/grids/x", gx);
+  h5.write("/grids/dof_status", gstatus);
   h5.write("/modes/fixed_interface_hz", r.fixed_interface_hz);
   h5.write("/modes/residual_hz", r.residual_hz);
   h5.write("/modes/orthogonal_hz", r.orthogonal_hz);
@@ -136,6 +169,7 @@ ReducedModel read_reduced_model(const std::string& path) {
   for (const auto& c : r.coordinates)
     if (c.kind == ReducedModel::Kind::Boundary && !r.grids.count(c.dof.grid))
       throw InputError(fmt::format("{}: boundary GRID {} is not in /grids", path, c.dof.grid));
+  read_dof_status(h5, path, gid, r);
   r.fixed_interface_hz = as_vector(h5.matrix("/modes/fixed_interface_hz"));
   r.residual_hz = as_vector(h5.matrix("/modes/residual_hz"));
   r.orthogonal_hz = as_vector(h5.matrix("/modes/orthogonal_hz"));

@@ -105,6 +105,9 @@ reduced = {
     "K_huge_extent": lambda f: (f.__delitem__("reduced/K"),
                                 f.create_dataset("reduced/K", shape=(2 ** 20, 2 ** 20), dtype="f8", chunks=(64, 64))),
     "format_vlen_array": lambda f: f.attrs.__setitem__("format", ["flexrom reduced model 1", "x"]),
+    "dof_status_short": lambda f: replace(f, "grids/dof_status", f["grids/dof_status"][()][:5]),
+    "dof_status_value": lambda f: replace(f, "grids/dof_status", np.full(f["grids/dof_status"].shape, 7)),
+    "dof_status_reals": lambda f: replace(f, "grids/dof_status", f["grids/dof_status"][()].astype("f8") + 0.5),
 }
 for name, edit in reduced.items():
     out = os.path.join(R, name + ".h5")

@@ -1,6 +1,8 @@
 // ReducedModel HDF5 and DMIG round trips, and the assembly of reduced components.
 #include <gtest/gtest.h>
 
+#include <hdf5.h>
+
 #include <map>
 
 #include "flexrom/core/bdf_deck.h"
@@ -170,12 +172,59 @@ TEST(ComponentAssembly, SplitBeamStaticResponseToBoundaryLoadsIsExact) {
   }
 }
 
-TEST(ComponentAssembly, MismatchedSharedGridAndReusedSpointsAreInputErrors) {
+TEST(ComponentAssembly, AMismatchedSharedGridIsAnInputError) {
   ComponentSystem left = component_system(half(1, 11, true), 1);
   rom::ReducedModel rl = reduce(left, {11}, 2, {}, {}, 900001);
   core::Model fe = core::read_model_text(test::grid(11, {5.0, 0.0, 0.0}), "fe.bdf");  // grid 11 is at x = 1.0
   EXPECT_THROW(rom::assemble_components(fe, {rl}), InputError);
-  EXPECT_THROW(rom::assemble_components(core::Model{}, {rl, rl}), InputError);  // SPOINTs 900001.. twice
+  rom::ReducedModel moved = rl;
+  moved.grids.at(11).x.x() += 0.5;
+  try {
+    rom::assemble_components(core::Model{}, {rl, moved}, {"a.h5", "b.h5"});
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    std::string m = e.what();
+    EXPECT_NE(m.find("a.h5"), std::string::npos) << m;
+    EXPECT_NE(m.find("b.h5"), std::string::npos) << m;
+  }
+}
+
+// What the reduction did with each component of its boundary and output grids is written and
+// read back; a file without /grids/dof_status (written before it existed) gets it inferred from
+// its coordinates and recovery rows, the same for every boundary and output grid.
+TEST(ReducedModelIo, DofStatusRoundTripsAndIsInferredForOlderFiles) {
+  test::TempDir dir;
+  // grid 1 clamped (held), boundary grids 6 (123 only: 456 condensed) and 11 (all six)
+  ComponentSystem c = component_system(test::beam_component(10), 1);
+  rom::CraigBamptonOptions o;
+  o.boundary = {{6, 1}, {6, 2}, {6, 3}};
+  for (int k = 1; k <= 6; ++k) o.boundary.push_back({11, k});
+  o.n_modes = 3;
+  o.output_grids = {1, 6, 11};
+  rom::CraigBamptonSummary s;
+  rom::ReducedModel r = rom::craig_bampton(c.component(), o, s);
+  ASSERT_TRUE(s.ok) << s.message;
+  using S = rom::ReducedModel::DofStatus;
+  EXPECT_EQ(r.grids.at(1).status, (std::array<S, 6>{S::Held, S::Held, S::Held, S::Held, S::Held, S::Held}));
+  EXPECT_EQ(r.grids.at(6).status,
+            (std::array<S, 6>{S::Boundary, S::Boundary, S::Boundary, S::Condensed, S::Condensed, S::Condensed}));
+  EXPECT_EQ(r.grids.at(11).status[5], S::Boundary);
+  std::string path = (dir.path() / "r.h5").string();
+  rom::write_reduced_model(r, path);
+  rom::ReducedModel b = rom::read_reduced_model(path);
+  for (const auto& [id, g] : r.grids) EXPECT_EQ(b.grids.at(id).status, g.status) << "GRID " << id;
+  // the same file without the dataset, as written before it existed
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  ASSERT_GE(H5Ldelete(f, "/grids/dof_status", H5P_DEFAULT), 0);
+  H5Fclose(f);
+  core::H5Reader check(path);
+  ASSERT_FALSE(check.exists("/grids/dof_status"));
+  rom::ReducedModel old = rom::read_reduced_model(path);
+  // every grid is recorded; an older file knows the boundary and output grids (recovery rows)
+  EXPECT_EQ(r.grids.size(), 11u);
+  for (int id : {1, 6, 11}) EXPECT_EQ(old.grids.at(id).status, r.grids.at(id).status) << "GRID " << id;
+  EXPECT_EQ(r.grids.at(3).status[0], S::Condensed);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Fuzz entries: the HDF5 readers (surface series and reduced model). The bytes are written to a
 // file and opened with Debian's libhdf5 as the commands do.
 #include "flexrom/core/modal_solver.h"
+#include "flexrom/rom/component_assembly.h"
 #include "flexrom/rom/reduced_model.h"
 #include "flexrom/rom/surface_data.h"
 #include "fuzz_targets.h"
@@ -29,6 +30,10 @@ void reduced_body(const std::uint8_t* data, std::size_t size) {
   o.method = core::ModalOptions::Method::Dense;
   core::Modes modes;
   (void)core::ModalSolver(o).solve(s.K, s.M, modes);
+  // Two copies joined at their boundary grids: the per-grid DOF status (/grids/dof_status or the
+  // status inferred for older files) and the renumbering of the second copy's modal coordinates.
+  rom::AssembledModel am = rom::assemble_components(core::Model{}, {r, r});
+  (void)core::apply_constraints(am.model, am.g, am.constraint_options);
 }
 }  // namespace
 

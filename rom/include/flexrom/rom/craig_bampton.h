@@ -65,6 +65,11 @@ std::vector<DofRef> deck_boundary(const core::Model& model);
 std::vector<DofRef> grid_dofs(const core::ReducedSystem& a, const core::StructuralMatrices& g,
                               const std::vector<int>& grids);
 
+// Why a DOF is not an independent a-set DOF of the component, naming the card: "held by GRID 5
+// PS=126 (deck.bdf:12)", "held by SPC1 set 1 (deck.bdf:40)", "removed by AUTOSPC (no stiffness
+// there)", "dependent on RBE2 7 (deck.bdf:30)", "not in the model"; empty when it is one.
+std::string not_independent_because(const Component& c, const DofRef& d);
+
 // Every g-set component of the given grids that a load can act on (its row of T is not zero:
 // independent, or dependent on an RBE2/RBE3), for residual vectors and check loads.
 std::vector<DofRef> loadable_dofs(const core::ReducedSystem& a, const core::StructuralMatrices& g,

@@ -10,6 +10,7 @@
 // Physical displacements of output DOFs: u_out = R q (R = the rows of T = [[I, 0], [Ψ, Φ]] that
 // the outputs need, METHODS.md §2 "Recovery").
 #include <Eigen/Dense>
+#include <array>
 #include <map>
 #include <string>
 #include <vector>
@@ -38,14 +39,28 @@ struct ReducedModel {
   // vectors' frequencies after their own small eigenproblem (METHODS.md §2); orthogonal_hz: the
   // eigenvalues of (K_r, M_r) (orthogonalized basis, what Adams shows).
   Eigen::VectorXd fixed_interface_hz, residual_hz, orthogonal_hz;
-  // Z: M_r-normalized eigenvectors of (K_r, M_r), columns ascending (empty if not computed).
+  // Z: M_r-normalized eigenvectors of (K_r, M_r), columns ascending (empty if not computed); one
+  // per finite eigenvalue: directions of the reduced coordinates without mass are no modes.
   Eigen::MatrixXd orthogonal_basis;
 
-  // Position (basic) and displacement coordinate system of every boundary and output grid, so
-  // that an assembly can check that a shared grid is the same grid.
+  // What the component did with each of the six components of a grid (every grid of the
+  // component; older files: boundary and output grids), so that an assembly joins only what the
+  // component carries:
+  //   Boundary   a boundary coordinate of the reduced model;
+  //   Held       constrained in the component's deck (SPC, GRID PS): held wherever the grid is;
+  //   Singular   removed by AUTOSPC (no stiffness in the component): the component adds nothing;
+  //   Condensed  an interior DOF (or dependent on an RBE2/RBE3): the component's coordinates
+  //              determine it (recovery rows); it is not a DOF anyone else can join;
+  //   Unknown    not recorded (a file from before the record, without recovery rows).
+  enum class DofStatus { Boundary = 0, Held = 1, Singular = 2, Condensed = 3, Unknown = -1 };
+  // Position (basic) and displacement coordinate system of every grid of the component (files
+  // written before the DOF status: boundary and output grids), so that an assembly can check that
+  // a shared grid is the same grid.
   struct GridInfo {
     Eigen::Vector3d x{0, 0, 0};
     int cd = 0;
+    std::array<DofStatus, 6> status{DofStatus::Unknown, DofStatus::Unknown, DofStatus::Unknown,
+                                    DofStatus::Unknown, DofStatus::Unknown, DofStatus::Unknown};
   };
   std::map<int, GridInfo> grids;
 
@@ -54,6 +69,8 @@ struct ReducedModel {
 
   long size() const { return static_cast<long>(coordinates.size()); }
   long count(Kind k) const;
+  // Grids with at least one boundary coordinate, ascending.
+  std::vector<int> boundary_grids() const;
   std::vector<DofRef> boundary_dofs() const;
   // The coordinates as a DofMap (boundary DOFs and SPOINTs with component 0).
   core::DofMap dof_map() const;
@@ -75,6 +92,12 @@ struct ReducedModel {
 //   /recovery/matrix                          (n_out × n)
 //   /recovery/node_id, /recovery/component    (n_out)
 //   /grids/id, /grids/x (n_grids × 3, basic), /grids/cd
+//   /grids/dof_status                         (6 n_grids: grid k's components 1..6 at 6k..6k+5;
+//                                              DofStatus: 0 boundary, 1 held, 2 singular,
+//                                              3 condensed, -1 unknown). Files without it
+//                                              (written before it) are read with the status
+//                                              inferred: boundary coordinates, and for grids
+//                                              with recovery rows a zero row held, else condensed.
 //   /modes/fixed_interface_hz, /modes/residual_hz, /modes/orthogonal_hz, /modes/orthogonal_basis
 //   attributes on /: format = "flexrom reduced model 1", and every provenance entry.
 void write_reduced_model(const ReducedModel& r, const std::string& path);

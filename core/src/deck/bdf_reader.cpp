@@ -623,15 +623,22 @@ struct Builder {
 
   void aset1(const CardFields& f, std::set<DofRef>& target) {
     std::string c = parse_components(f, 1, "C", true);
+    if (c.empty() && &target == &m.qset) c = "0";  // QSET1,0,...: SPOINTs (the modal coordinates)
     for (int gid : id_list(f, 2, "G"))
-      for (char ch : c) target.insert({gid, ch - '0'});
+      for (char ch : c) {
+        target.insert({gid, ch - '0'});
+        if (&target == &m.aset) m.aset_card.emplace(DofRef{gid, ch - '0'}, f.card().where.str() + ": ASET1");
+      }
   }
 
   void aset(const CardFields& f) {
     for (size_t i = 1; i + 1 < f.size() + 1; i += 2) {
       if (f.blank(i)) continue;
       int gid = positive_id(f, i, "ID");
-      for (char ch : parse_components(f, i + 1, "C", true)) m.aset.insert({gid, ch - '0'});
+      for (char ch : parse_components(f, i + 1, "C", true)) {
+        m.aset.insert({gid, ch - '0'});
+        m.aset_card.emplace(DofRef{gid, ch - '0'}, f.card().where.str() + ": ASET");
+      }
     }
   }
 

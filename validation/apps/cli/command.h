@@ -57,7 +57,7 @@ Command add_transfer_command(CLI::App& app);
 // The SOL 103 / SOL 101 runs that `run` dispatches to.
 struct ModesArgs {
   std::optional<int> n_modes;
-  std::string method = "block";
+  std::string method;  // block, lanczos, dense; empty: automatic (block, or dense for reduced models)
   int block_size = 0;
 };
 int run_modes(const Common& c, const ModesArgs& a);

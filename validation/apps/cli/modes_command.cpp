@@ -33,7 +33,15 @@ struct ModesResult {
   std::string constraints;  // one line on the constraints, for the terminal
   long autospc = 0;
   std::string producer = "flexrom modes";
+  // An assembly's bookkeeping: lines after the constraints line, JSON keys, HDF5 datasets.
+  std::string details;
+  json extra_json = json::object();
+  std::function<void(core::H5Writer&)> extra_h5;
 };
+
+// Reduced models and assemblies of them: their matrices are dense blocks, so up to this many
+// DOFs the dense solver is both the fastest and the most accurate choice (unless --method).
+constexpr long kDenseReducedDofs = 2000;
 
 void progress_line(int restart, int converged, double worst) {
   fmt::print(stderr, "\r  block Lanczos: step {:3d}, {:4d} modes converged, worst residual {:.1e} ", restart,
@@ -62,6 +70,7 @@ int report_modes(const Common& c, const ModesResult& r) {
     h5.attribute("/", "producer", r.producer);
     h5.attribute("/modes", "normalization", "mass (phi^T M phi = 1)");
     h5.attribute("/modes", "shift", s.shift);
+    if (r.extra_h5) r.extra_h5(h5);
     h5.commit();
   }
   if (c.json) {
@@ -82,10 +91,12 @@ int report_modes(const Common& c, const ModesResult& r) {
     j["factor_ordering"] = s.factorization.ordering;
     j["numeric_factorization"] = s.factorization.numeric;
     if (r.autospc) j["autospc_dofs"] = r.autospc;
+    j.update(r.extra_json);
     std::cout << j.dump(2) << "\n";
     return 0;
   }
   say(c, fmt::format("{}: {}\n", r.source, r.constraints));
+  say(c, r.details);
   const core::FactorizationSummary& f = s.factorization;
   say(c, fmt::format("{} modes by {} (shift {:.4g}, {} steps, {} right-hand sides in {} block solves; "
                      "factorization {:.3f} s ({} ordering, {} nonzeros, {}), solves {:.3f} s, rest {:.3f} s)\n",
@@ -110,6 +121,7 @@ int run_modes_reduced(const Common& c, const ModesArgs& args) {
   core::ModalOptions o;
   set_method(o, args);
   o.n_modes = int(std::min<long>(args.n_modes.value_or(10), rm.size()));
+  if (args.method.empty() && rm.size() <= kDenseReducedDofs) o.method = core::ModalOptions::Method::Dense;
   ModesResult r;
   r.source = c.model;
   r.summary = core::ModalSolver(o).solve(s.K, s.M, r.modes);
@@ -139,6 +151,92 @@ int run_modes_reduced(const Common& c, const ModesArgs& args) {
   return report_modes(c, r);
 }
 
+// "900001-900020" for consecutive ids, else the ids.
+std::string id_ranges(const std::vector<int>& ids) {
+  std::string s;
+  for (size_t i = 0; i < ids.size();) {
+    size_t j = i;
+    while (j + 1 < ids.size() && ids[j + 1] == ids[j] + 1) ++j;
+    s += (s.empty() ? "" : ", ") + (j > i ? fmt::format("{}-{}", ids[i], ids[j]) : std::to_string(ids[i]));
+    i = j + 1;
+  }
+  return s;
+}
+
+// Which assembled SPOINT is which component's coordinate, and what became of the shared boundary
+// grids' components (component_assembly.h): printed, in the JSON and in /assembly of the HDF5.
+//   /assembly/spoint_id, /assembly/spoint_component (1-based, the order of `components`),
+//   /assembly/spoint_original (the id in that component's file), /assembly/spoint_kind (1 modal,
+//   2 residual); /assembly/removed_node_id, /assembly/removed_component, /assembly/removed_why
+//   (1 held by a component's SPC/PS, 2 or -1 nothing carries it, 3 condensed in component
+//   /assembly/removed_by); attributes component_1, component_2, ... = the files.
+void describe_assembly(const rom::AssembledModel& am, const std::vector<rom::ReducedModel>& parts,
+                       const std::vector<std::string>& names, ModesResult& r) {
+  using Kind = rom::ReducedModel::Kind;
+  using Status = rom::ReducedModel::DofStatus;
+  json comps = json::array();
+  for (size_t c = 0; c < parts.size(); ++c) {
+    std::vector<int> ids, original;
+    for (const auto& mc : am.modal_coordinates)
+      if (mc.component == c) {
+        ids.push_back(mc.spoint);
+        original.push_back(mc.original);
+      }
+    long modal = parts[c].count(Kind::Modal), residual = parts[c].count(Kind::Residual);
+    std::string line = fmt::format("  {}: {} boundary DOFs, {} modal + {} residual coordinates", names[c],
+                                   parts[c].count(Kind::Boundary), modal, residual);
+    if (!ids.empty()) line += ": SPOINT " + id_ranges(ids);
+    if (am.renumbered[c]) line += fmt::format(" (reduced as {}: renumbered)", id_ranges(original));
+    r.details += line + "\n";
+    comps.push_back({{"file", names[c]},
+                     {"boundary_dofs", parts[c].count(Kind::Boundary)},
+                     {"modal", modal},
+                     {"residual", residual},
+                     {"spoints", ids},
+                     {"original_spoints", original},
+                     {"renumbered", bool(am.renumbered[c])}});
+  }
+  long held = 0, condensed = 0, nothing = 0;
+  for (const auto& d : am.removed)
+    (d.why == Status::Held ? held : d.why == Status::Condensed ? condensed : nothing) += 1;
+  if (!am.removed.empty())
+    r.details += fmt::format("  shared boundary grids: {} components held (SPC or GRID PS in a component), {} condensed "
+                             "in their component (not assembly DOFs), {} that nothing carries (held)\n",
+                             held, condensed, nothing);
+  for (const auto& d : am.boundary_held)
+    r.details += fmt::format("  GRID {} component {}: a boundary DOF, but held in {}: held\n", d.dof.grid,
+                             d.dof.component, names[d.component]);
+  r.extra_json["components"] = comps;
+  r.extra_json["held_dofs"] = held;
+  r.extra_json["condensed_dofs"] = condensed;
+  r.extra_json["uncarried_dofs"] = nothing;
+  r.extra_h5 = [&am, names](core::H5Writer& h5) {
+    h5.group("/assembly");
+    std::vector<long> id, comp, orig, kind, rn, rc, rw, rb;
+    for (const auto& mc : am.modal_coordinates) {
+      id.push_back(mc.spoint);
+      comp.push_back(long(mc.component) + 1);
+      orig.push_back(mc.original);
+      kind.push_back(long(mc.kind));
+    }
+    for (const auto& d : am.removed) {
+      rn.push_back(d.dof.grid);
+      rc.push_back(d.dof.component);
+      rw.push_back(long(d.why));
+      rb.push_back(long(d.component) + 1);
+    }
+    h5.write("/assembly/spoint_id", id);
+    h5.write("/assembly/spoint_component", comp);
+    h5.write("/assembly/spoint_original", orig);
+    h5.write("/assembly/spoint_kind", kind);
+    h5.write("/assembly/removed_node_id", rn);
+    h5.write("/assembly/removed_component", rc);
+    h5.write("/assembly/removed_why", rw);
+    h5.write("/assembly/removed_by", rb);
+    for (size_t c = 0; c < names.size(); ++c) h5.attribute("/assembly", fmt::format("component_{}", c + 1), names[c]);
+  };
+}
+
 // An assembly case file: reduced components (HDF5 from flexrom reduce) and an optional plain FE
 // part joined through shared boundary grids (rom::assemble_components), solved like a model.
 //   [assembly]
@@ -156,6 +254,8 @@ int run_modes_assembly(const Common& c, const ModesArgs& args) {
     if (!e.is_string()) throw InputError(cf.where("assembly", "components") + ": must be file names");
     std::filesystem::path p(*e.value<std::string>());
     if (p.is_relative()) p = std::filesystem::path(c.model).parent_path() / p;
+    if (!std::filesystem::is_regular_file(p))
+      throw InputError(fmt::format("{}: {}: no such file", cf.where("assembly", "components"), p.string()));
     parts.push_back(rom::read_reduced_model(p.string()));
     names.push_back(p.string());
   }
@@ -172,6 +272,7 @@ int run_modes_assembly(const Common& c, const ModesArgs& args) {
   core::ModalOptions o;
   set_method(o, args);
   o.n_modes = int(std::min<long>(args.n_modes.value_or(10), rs.aset.size()));
+  if (args.method.empty() && rs.aset.size() <= kDenseReducedDofs) o.method = core::ModalOptions::Method::Dense;
   if (show_progress(c)) o.progress = progress_line;
   ModesResult r;
   r.source = c.model;
@@ -182,11 +283,13 @@ int run_modes_assembly(const Common& c, const ModesArgs& args) {
     return 3;
   }
   r.shapes = rs.expand(r.modes.shapes, false);
+  am.fill_condensed(parts, r.shapes);
   r.dofs = am.g.gset;
   r.solved_dofs = rs.aset.size();
   r.constraints = fmt::format("assembly of {} reduced component(s){}; {}", parts.size(),
-                              am.model.grids.empty() ? "" : " and an FE part", rs.summary.report());
+                              cf.has("assembly", "fe") ? " and an FE part" : "", rs.summary.report());
   r.autospc = long(rs.summary.autospc.size());
+  describe_assembly(am, parts, names, r);
   r.producer = "flexrom modes (assembly)";
   return report_modes(c, r);
 }

@@ -28,34 +28,56 @@ namespace {
 
 struct ReduceArgs {
   std::string boundary, resvec, output_grids, dmig, hold;
-  int n_modes = 20;
+  std::optional<int> n_modes;  // default: the deck's EIGRL (case control METHOD) ND, else 20
   std::optional<double> f_cut_hz;
   std::optional<int> spc;
-  int first_spoint = 900001;
+  std::optional<int> first_spoint;  // default: the deck's QSET1 SPOINTs, else 900001
   int block_size = 0;
   int check_grid = 0;
   int compare_modes = 10;
   bool no_check = false;
+  // Where an option came from, for messages: a case file's key ("case.toml:7: [reduce]
+  // check_grid") when it gave it; otherwise the option itself ("--check-grid").
+  std::map<std::string, std::string> from;
+  std::string label(const std::string& option) const {
+    auto it = from.find(option);
+    return it == from.end() ? "--" + option : it->second;
+  }
 };
 
-// "1,21/123,30:40/456": grids (ranges allowed) with optional components after '/'.
-std::vector<DofRef> parse_boundary(const std::string& spec, const core::ReducedSystem& a,
-                                   const core::StructuralMatrices& g) {
+// Notes for the user (stderr, or the JSON's "notes"): what a default or a deck card did that the
+// user may not expect.
+struct Notes {
+  std::vector<std::string> lines;
+  void add(std::string s) { lines.push_back(std::move(s)); }
+};
+
+// "1,21/123,30:40/456": grids (ranges allowed) with optional components after '/'. A grid
+// without components stands for its free components (those in the a-set). `label` names the
+// option (or case-file key) in messages.
+std::vector<DofRef> parse_dofs(const std::string& spec, const std::string& label, const rom::Component& c) {
   std::vector<DofRef> out;
   std::stringstream ss(spec);
   std::string item;
   while (std::getline(ss, item, ',')) {
     if (item.empty()) continue;
     size_t slash = item.find('/');
-    std::vector<int> grids = parse_id_list(item.substr(0, slash), "--boundary");
+    std::vector<int> grids = parse_id_list(item.substr(0, slash), label);
+    for (int gid : grids)
+      if (!c.model.grids.count(gid)) throw InputError(fmt::format("{}: GRID {} is not in {}", label, gid, c.model.source));
     if (slash == std::string::npos) {
-      auto d = rom::grid_dofs(a, g, grids);
-      out.insert(out.end(), d.begin(), d.end());
+      for (int gid : grids) {
+        auto d = rom::grid_dofs(c.a, c.g, {gid});
+        if (d.empty())
+          throw InputError(fmt::format("{}: GRID {} has no free component (every one is {})", label, gid,
+                                       rom::not_independent_because(c, {gid, 1})));
+        out.insert(out.end(), d.begin(), d.end());
+      }
       continue;
     }
     std::string comps = item.substr(slash + 1);
     if (comps.empty() || comps.find_first_not_of("123456") != std::string::npos)
-      throw InputError("--boundary: components of '" + item + "' must be digits 1-6");
+      throw InputError(label + ": components of '" + item + "' must be digits 1-6");
     for (int gid : grids)
       for (char ch : comps) out.push_back({gid, ch - '0'});
   }
@@ -64,21 +86,138 @@ std::vector<DofRef> parse_boundary(const std::string& spec, const core::ReducedS
   return out;
 }
 
-// The interior grid farthest from the boundary grids' centroid (the natural load point).
-int farthest_interior_grid(const core::Model& m, const std::vector<DofRef>& boundary) {
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+// The boundary: --boundary, or the deck's ASET/ASET1. A named DOF that AUTOSPC removed (no
+// stiffness in the component) is dropped with a note: it has nothing to join. One that SPC, GRID
+// PS or a rigid element takes is an error naming the card that named it and the one that takes
+// it (in Nastran the a-set, s-set and m-set are exclusive).
+std::vector<DofRef> resolve_boundary(const ReduceArgs& args, const rom::Component& c, Notes& notes) {
+  const bool deck = args.boundary.empty();
+  std::vector<DofRef> named = deck ? rom::deck_boundary(c.model) : parse_dofs(args.boundary, args.label("boundary"), c);
+  if (!deck && !c.model.aset.empty())
+    notes.add(fmt::format("{} replaces the deck's ASET/ASET1 ({} DOFs)", args.label("boundary"), c.model.aset.size()));
+  std::vector<DofRef> out;
+  std::map<std::string, std::map<int, std::string>> dropped;  // card -> grid -> components
+  for (const DofRef& d : named) {
+    std::string card = args.label("boundary");
+    if (deck) {
+      auto it = c.model.aset_card.find(d);
+      card = it != c.model.aset_card.end() ? it->second : "ASET/ASET1";
+    }
+    std::string why = rom::not_independent_because(c, d);
+    if (why.empty()) {
+      out.push_back(d);
+      continue;
+    }
+    if (why == "not in the model")
+      throw InputError(fmt::format("{}: GRID {} is not in {}", card, d.grid, c.model.source));
+    if (why.starts_with("removed by AUTOSPC")) {
+      dropped[card][d.grid] += char('0' + d.component);
+      continue;
+    }
+    throw InputError(fmt::format("{}: GRID {} component {} cannot be a boundary DOF: it is {}", card, d.grid,
+                                 d.component, why));
+  }
+  for (const auto& [card, grids] : dropped) {
+    std::string list;
+    for (const auto& [grid, comps] : grids) list += fmt::format("{}GRID {} {}", list.empty() ? "" : ", ", grid, comps);
+    notes.add(fmt::format("{} names {}, which AUTOSPC removed (no stiffness there): not boundary DOFs", card, list));
+  }
+  if (out.empty()) {
+    if (named.empty())
+      throw InputError(c.model.source + ": no boundary DOFs: the deck has no ASET/ASET1 and --boundary was not given");
+    throw InputError(fmt::format("{}: no boundary DOF is left: every one named is removed by AUTOSPC",
+                                 deck ? c.model.source + ": ASET/ASET1" : args.label("boundary")));
+  }
+  return out;
+}
+
+// DOFs held in the static check: --hold (a grid stands for its boundary components), or the whole
+// boundary.
+std::vector<DofRef> resolve_hold(const ReduceArgs& args, const rom::Component& c, const std::vector<DofRef>& boundary) {
+  if (args.hold.empty()) return boundary;
+  const std::string label = args.label("hold");
+  std::vector<DofRef> out;
+  std::stringstream ss(args.hold);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    size_t slash = item.find('/');
+    for (int gid : parse_id_list(item.substr(0, slash), label)) {
+      if (!c.model.grids.count(gid)) throw InputError(fmt::format("{}: GRID {} is not in {}", label, gid, c.model.source));
+      size_t before = out.size();
+      for (const auto& d : boundary)
+        if (d.grid == gid && (slash == std::string::npos || item.find(char('0' + d.component), slash) != std::string::npos))
+          out.push_back(d);
+      if (slash != std::string::npos)
+        for (char ch : item.substr(slash + 1)) {
+          DofRef d{gid, ch - '0'};
+          if (ch < '1' || ch > '6') throw InputError(label + ": components of '" + item + "' must be digits 1-6");
+          if (std::find(boundary.begin(), boundary.end(), d) == boundary.end())
+            throw InputError(fmt::format("{}: GRID {} component {} is not a boundary DOF: only boundary DOFs can be "
+                                         "held",
+                                         label, gid, d.component));
+        }
+      if (out.size() == before)
+        throw InputError(fmt::format("{}: GRID {} is not a boundary grid: only boundary DOFs can be held", label, gid));
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+using RowMajorT = Eigen::SparseMatrix<double, Eigen::RowMajor, long>;
+
+// Translations of a grid where a force loads the component with `is_held` (per a-set DOF) held:
+// their row of T reaches an a-set DOF that is not held (a force on a held or constrained DOF goes
+// straight into the support).
+std::vector<int> acting_translations(const rom::Component& c, const RowMajorT& T, const std::vector<char>& is_held,
+                                     int grid) {
+  std::vector<int> out;
+  for (int k = 1; k <= 3; ++k) {
+    long gi = c.g.gset.index(grid, k);
+    if (gi < 0) continue;
+    bool acts = false;
+    for (RowMajorT::InnerIterator it(T, gi); it; ++it) acts |= !is_held[size_t(it.col())];
+    if (acts) out.push_back(k);
+  }
+  return out;
+}
+
+// The default check grid: the grid farthest from the boundary grids' centroid (the natural load
+// point) among those, not on the boundary, where a force does something. 0 when there is none.
+int default_check_grid(const rom::Component& c, const RowMajorT& T, const std::vector<DofRef>& boundary,
+                       const std::vector<char>& is_held) {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   std::set<int> bgrids;
   for (const auto& d : boundary) bgrids.insert(d.grid);
-  for (int g : bgrids) c += m.grids.at(g).x;
-  c /= double(std::max<size_t>(bgrids.size(), 1));
-  int best = 0;
-  double dist = -1;
-  for (const auto& [id, g] : m.grids)
-    if (!bgrids.count(id) && (g.x - c).norm() > dist) {
-      dist = (g.x - c).norm();
-      best = id;
-    }
-  return best;
+  for (int g : bgrids) centre += c.model.grids.at(g).x;
+  centre /= double(std::max<size_t>(bgrids.size(), 1));
+  // Farthest first; the first with a translation a force acts on wins.
+  std::vector<std::pair<double, int>> by_distance;
+  for (const auto& [id, g] : c.model.grids)
+    if (!bgrids.count(id)) by_distance.push_back({-(g.x - centre).norm(), id});
+  std::sort(by_distance.begin(), by_distance.end());
+  for (const auto& [d, id] : by_distance)
+    if (!acting_translations(c, T, is_held, id).empty()) return id;
+  return 0;
+}
+
+std::string translations(const std::vector<int>& comps) {
+  std::string s;
+  for (int k : comps) s += (s.empty() ? "T" : ", T") + std::to_string(k);
+  return s;
+}
+
+// The EIGRL the case control's METHOD names (as flexrom modes reads it), or none.
+const core::EigrlCard* eigrl(const core::Model& m) {
+  const core::CaseControl& cc = m.case_control;
+  std::optional<int> method = cc.subcases.empty() ? cc.global.integer("METHOD") : cc.subcases.front().integer("METHOD");
+  if (!method) return nullptr;
+  auto it = m.eigrls.find(*method);
+  if (it == m.eigrls.end())
+    throw InputError(fmt::format("{}: case control: METHOD {} has no EIGRL", m.source, *method));
+  return &it->second;
 }
 
 std::string now_utc() {
@@ -97,33 +236,104 @@ int run_reduce_cb(const Common& c, const ReduceArgs& args) {
   co.spc_set = args.spc ? args.spc : core::case_spc(m);
   core::ReducedSystem a = core::apply_constraints(m, g, co);
 
+  const rom::Component comp{m, g, a};
+  const RowMajorT T = a.T;
+  Notes notes;
+
   rom::CraigBamptonOptions o;
-  o.boundary = args.boundary.empty() ? rom::deck_boundary(m) : parse_boundary(args.boundary, a, g);
-  if (o.boundary.empty())
-    throw InputError(c.model + ": no boundary DOFs: the deck has no ASET/ASET1 and --boundary was not given");
-  o.n_modes = args.n_modes;
-  o.f_cut_hz = args.f_cut_hz;
-  o.first_spoint = args.first_spoint;
+  o.boundary = resolve_boundary(args, comp, notes);
+  // Modes: -n / --fcut, else the deck's EIGRL (case control METHOD) as Nastran's fixed-interface
+  // modes, else 20.
+  o.n_modes = 20;
+  std::string modes_from = "the default (20)";
+  if (args.n_modes || args.f_cut_hz) {
+    if (args.n_modes) o.n_modes = *args.n_modes;
+    o.f_cut_hz = args.f_cut_hz;
+    modes_from = args.f_cut_hz ? fmt::format("{} {:g} Hz", args.label("fcut"), *args.f_cut_hz)
+                               : fmt::format("{} {}", args.label("modes"), *args.n_modes);
+  } else if (auto e = eigrl(m)) {
+    if (e->nd > 0) o.n_modes = e->nd;
+    else if (e->v2) o.f_cut_hz = *e->v2;
+    modes_from = fmt::format("EIGRL {} ({}): {}", e->sid, e->where.str(),
+                             e->nd > 0 ? fmt::format("ND = {}", e->nd)
+                             : e->v2   ? fmt::format("below V2 = {:g} Hz", *e->v2)
+                                       : "neither ND nor V2, so 20");
+  }
+  // Modal coordinates: --first-spoint, else the first SPOINT of the deck's QSET1 (the q-set a
+  // Nastran Craig–Bampton deck names them with), else 900001.
+  o.first_spoint = 900001;
+  if (args.first_spoint) {
+    o.first_spoint = *args.first_spoint;
+  } else {
+    for (const auto& d : m.qset)
+      if (d.component == 0) {
+        o.first_spoint = d.grid;  // qset is sorted: the smallest
+        notes.add(fmt::format("modal coordinates are SPOINTs from {} (the deck's QSET1)", d.grid));
+        break;
+      }
+  }
   o.block_size = args.block_size;
-  std::vector<int> resvec_grids = args.resvec.empty() ? std::vector<int>{} : parse_id_list(args.resvec, "--resvec");
-  if (!resvec_grids.empty()) o.resvec = rom::loadable_dofs(a, g, resvec_grids);
+  std::vector<int> resvec_grids =
+      args.resvec.empty() ? std::vector<int>{} : parse_id_list(args.resvec, args.label("resvec"));
+  for (int gid : resvec_grids) {
+    if (!m.grids.count(gid)) throw InputError(fmt::format("{}: GRID {} is not in {}", args.label("resvec"), gid, c.model));
+    auto d = rom::loadable_dofs(a, g, {gid});
+    if (d.empty())
+      notes.add(fmt::format("{}: GRID {}: a load there does nothing (every component is {}): no residual vectors",
+                            args.label("resvec"), gid, rom::not_independent_because(comp, {gid, 1})));
+    o.resvec.insert(o.resvec.end(), d.begin(), d.end());
+  }
   std::set<int> outputs;
   for (const auto& d : o.boundary) outputs.insert(d.grid);
   for (int gid : resvec_grids) outputs.insert(gid);
   if (!args.output_grids.empty())
-    for (int gid : parse_id_list(args.output_grids, "--output-grids")) outputs.insert(gid);
-  int check_grid = args.no_check ? 0 : (args.check_grid ? args.check_grid : farthest_interior_grid(m, o.boundary));
-  if (check_grid) {
-    if (!m.grids.count(check_grid)) throw InputError(fmt::format("--check-grid: GRID {} is not in {}", check_grid, c.model));
-    outputs.insert(check_grid);
+    for (int gid : parse_id_list(args.output_grids, args.label("output-grids"))) {
+      if (!m.grids.count(gid))
+        throw InputError(fmt::format("{}: GRID {} is not in {}", args.label("output-grids"), gid, c.model));
+      outputs.insert(gid);
+    }
+
+  // The static check: the DOFs held, the grid loaded (--check-grid, or the default), and the
+  // translations a force there acts on.
+  std::vector<DofRef> held = resolve_hold(args, comp, o.boundary);
+  std::vector<char> is_held(size_t(a.aset.size()), 0);
+  for (const auto& d : held) is_held[size_t(a.aset.index(d))] = 1;
+  int check_grid = 0;
+  std::vector<int> loaded;
+  if (!args.no_check && args.check_grid) {
+    const std::string label = fmt::format("{} {}", args.label("check-grid"), args.check_grid);
+    check_grid = args.check_grid;
+    if (!m.grids.count(check_grid)) throw InputError(fmt::format("{}: GRID {} is not in {}", args.label("check-grid"), check_grid, c.model));
+    loaded = acting_translations(comp, T, is_held, check_grid);
+    if (loaded.empty()) {
+      std::string why;
+      for (int k = 1; k <= 3; ++k) {
+        std::string w = rom::not_independent_because(comp, {check_grid, k});
+        why += fmt::format("{}T{} {}", k > 1 ? ", " : "", k, w.empty() ? "a held boundary DOF" : w);
+      }
+      throw InputError(fmt::format("{}: a force at GRID {} does nothing ({}): name a grid whose translations are "
+                                   "free",
+                                   label, check_grid, why));
+    }
+  } else if (!args.no_check) {
+    check_grid = default_check_grid(comp, T, o.boundary, is_held);
+    if (check_grid) loaded = acting_translations(comp, T, is_held, check_grid);
+    else notes.add("static check skipped: no grid off the boundary has a free translation to load");
   }
+  if (check_grid) outputs.insert(check_grid);
   o.output_grids.assign(outputs.begin(), outputs.end());
+  if (!c.quiet)
+    for (const auto& n : notes.lines) fmt::print(stderr, "note: {}: {}\n", c.model, n);
   if (show_progress(c)) o.progress = [](const std::string& s) { fmt::print(stderr, "  {}\n", s); };
 
   rom::CraigBamptonSummary s;
   rom::ReducedModel r = rom::craig_bampton({m, g, a}, o, s);
   if (!s.ok) {
     fmt::print(stderr, "error: {}: reduce cb: {}\n", c.model, s.message);
+    if (s.failed_dof >= 0)
+      fmt::print(stderr, "  (the boundary must hold the component: name DOFs that do, e.g. all six components of a "
+                         "grid, with ASET1 or {})\n",
+                 args.label("boundary"));
     return 3;
   }
   r.provenance["created"] = now_utc();
@@ -171,7 +381,6 @@ int run_reduce_cb(const Common& c, const ReduceArgs& args) {
   if (check_grid) {
     rom::StaticCheckOptions so;
     so.load_grid = check_grid;
-    std::vector<DofRef> held = args.hold.empty() ? o.boundary : parse_boundary(args.hold, a, g);
     rom::ReducedModel plain;
     std::vector<const rom::ReducedModel*> models = {&r};
     if (r.count(rom::ReducedModel::Kind::Residual)) {
@@ -184,7 +393,8 @@ int run_reduce_cb(const Common& c, const ReduceArgs& args) {
     sc = checks[0];
     if (checks.size() > 1) sc_nores = checks[1];
     if (!sc->ok) {
-      fmt::print(stderr, "error: {}: reduce cb: static check: {}\n", c.model, sc->message);
+      fmt::print(stderr, "error: {}: reduce cb: static check{}: {}\n", c.model,
+                 args.hold.empty() ? std::string() : fmt::format(" ({} {})", args.label("hold"), args.hold), sc->message);
       return 3;
     }
     json js = {{"grid", check_grid},
@@ -192,7 +402,9 @@ int run_reduce_cb(const Common& c, const ReduceArgs& args) {
                {"direction", {so.direction.x(), so.direction.y(), so.direction.z()}},
                {"d_full", sc->d_full.norm()},
                {"d_reduced", sc->d_red.norm()},
-               {"delta_d_percent", sc->delta_d_percent}};
+               {"delta_d_percent", sc->delta_d_percent},
+               {"loaded_components", loaded},
+               {"default_grid", args.check_grid == 0}};
     if (sc_nores) js["delta_d_percent_without_resvec"] = sc_nores->delta_d_percent;
     jval["static"] = js;
   }
@@ -224,12 +436,15 @@ int run_reduce_cb(const Common& c, const ReduceArgs& args) {
     j["factor_seconds"] = s.factor_seconds;
     j["total_seconds"] = s.total_seconds;
     j["validation"] = jval;
+    j["modes_from"] = modes_from;
+    j["notes"] = notes.lines;
     if (!c.output.empty()) j["output"] = c.output;
     std::cout << j.dump(2) << "\n";
     return 0;
   }
   say(c, fmt::format("{}: {}\n", m.source, a.summary.report()));
   say(c, s.report() + "\n");
+  say(c, fmt::format("  number of fixed-interface modes from {}\n", modes_from));
   say(c, "  fixed-interface modes        residual vectors\n");
   long rows = std::max(r.fixed_interface_hz.size(), r.residual_hz.size());
   for (long k = 0; k < rows; ++k) {
@@ -248,8 +463,11 @@ int run_reduce_cb(const Common& c, const ReduceArgs& args) {
   for (long k = long(mode_rows.size()); k < r.orthogonal_hz.size(); ++k)
     say(c, fmt::format("  {:4d}  {:>16}  {:14.6f}\n", k + 1, "", r.orthogonal_hz[k]));
   if (sc) {
-    say(c, fmt::format("static check ([CB] Eq. 3): {} held, 1000 along (1,1,1)/sqrt(3) at GRID {}:\n",
-                       args.hold.empty() ? std::string("boundary") : "grids " + args.hold, check_grid));
+    std::string where = fmt::format("GRID {}{}", check_grid,
+                                    args.check_grid ? "" : " (the free grid farthest from the boundary)");
+    if (loaded.size() < 3) where += fmt::format(", on {} (the other translations are held)", translations(loaded));
+    say(c, fmt::format("static check ([CB] Eq. 3): {} held, 1000 along (1,1,1)/sqrt(3) at {}:\n",
+                       args.hold.empty() ? std::string("boundary") : args.label("hold") + " " + args.hold, where));
     say(c, fmt::format("  |d| full {:.6e}, reduced {:.6e}, delta d = {:.3g} %\n", sc->d_full.norm(), sc->d_red.norm(),
                        sc->delta_d_percent));
     if (sc_nores) say(c, fmt::format("  without the residual vectors: delta d = {:.3g} %\n", sc_nores->delta_d_percent));
@@ -274,24 +492,38 @@ void apply_case_file(const CLI::App& cb, Common& c, ReduceArgs& a) {
   if (!cf.has("reduce")) throw InputError(c.model + ": no [reduce] table");
   auto given = [&](const char* opt) { return cb.count(opt) > 0; };
   const char* t = "reduce";
-  if (!given("--boundary")) a.boundary = cf.id_list(t, "boundary");
-  if (!given("--modes")) a.n_modes = int(cf.integer(t, "modes", a.n_modes));
-  if (!given("--fcut") && cf.has(t, "fcut")) a.f_cut_hz = cf.number(t, "fcut", 0);
-  if (!given("--resvec")) a.resvec = cf.id_list(t, "resvec");
-  if (!given("--output-grids")) a.output_grids = cf.id_list(t, "output_grids");
-  if (!given("--spc") && cf.has(t, "spc")) a.spc = int(cf.integer(t, "spc", 0));
-  if (!given("--first-spoint")) a.first_spoint = int(cf.integer(t, "first_spoint", a.first_spoint));
-  if (!given("--hold")) a.hold = cf.id_list(t, "hold");
-  if (!given("--check-grid")) a.check_grid = int(cf.integer(t, "check_grid", a.check_grid));
-  if (!given("--compare-modes")) a.compare_modes = int(cf.integer(t, "compare_modes", a.compare_modes));
+  // A key the case file gives (and the command line does not) names itself in messages.
+  auto take = [&](const char* opt, const char* key) {
+    bool from_file = !given(opt) && cf.has(t, key);
+    if (from_file) a.from[std::string(opt).substr(2)] = cf.where(t, key);
+    return from_file;
+  };
+  if (take("--boundary", "boundary")) a.boundary = cf.id_list(t, "boundary");
+  if (take("--modes", "modes")) {
+    a.n_modes = int(cf.integer(t, "modes", 0));
+    if (*a.n_modes < 0) throw InputError(cf.where(t, "modes") + ": must not be negative");
+  }
+  if (take("--fcut", "fcut")) {
+    a.f_cut_hz = cf.number(t, "fcut", 0);
+    if (!(*a.f_cut_hz > 0 && std::isfinite(*a.f_cut_hz)))
+      throw InputError(cf.where(t, "fcut") + ": must be a positive frequency");
+  }
+  if (take("--resvec", "resvec")) a.resvec = cf.id_list(t, "resvec");
+  if (take("--output-grids", "output_grids")) a.output_grids = cf.id_list(t, "output_grids");
+  if (take("--spc", "spc")) a.spc = int(cf.integer(t, "spc", 0));
+  if (take("--first-spoint", "first_spoint")) {
+    a.first_spoint = int(cf.integer(t, "first_spoint", 0));
+    if (*a.first_spoint < 1) throw InputError(cf.where(t, "first_spoint") + ": must be a positive id");
+  }
+  if (take("--hold", "hold")) a.hold = cf.id_list(t, "hold");
+  if (take("--check-grid", "check_grid")) a.check_grid = int(cf.integer(t, "check_grid", a.check_grid));
+  if (take("--compare-modes", "compare_modes")) {
+    a.compare_modes = int(cf.integer(t, "compare_modes", a.compare_modes));
+    if (a.compare_modes < 0) throw InputError(cf.where(t, "compare_modes") + ": must not be negative");
+  }
   if (!given("--no-check")) a.no_check = !cf.boolean(t, "check", true);
   if (!given("--output") && cf.has(t, "output")) c.output = cf.file(t, "output");
   if (!given("--dmig") && cf.has(t, "dmig")) a.dmig = cf.file(t, "dmig");
-  if (a.n_modes < 0) throw InputError(cf.where(t, "modes") + ": must not be negative");
-  if (a.first_spoint < 1) throw InputError(cf.where(t, "first_spoint") + ": must be a positive id");
-  if (a.compare_modes < 0) throw InputError(cf.where(t, "compare_modes") + ": must not be negative");
-  if (a.f_cut_hz && !(*a.f_cut_hz > 0 && std::isfinite(*a.f_cut_hz)))
-    throw InputError(cf.where(t, "fcut") + ": must be a positive frequency");
   // the id lists are read here, so that a typo names the case file's key, not a command-line option
   for (const char* k : {"resvec", "output_grids", "hold"})
     if (!given((std::string("--") + (std::string(k) == "output_grids" ? "output-grids" : k)).c_str()))
@@ -324,18 +556,20 @@ Command add_reduce_command(CLI::App& app) {
   c->add_to(cb, "Nastran bulk data file, or a case file (.toml) with a [reduce] table");
   cb->add_option("--boundary", a->boundary,
                  "boundary grids, e.g. 1,21 (all components) or 21/123 or 30:40 (default: the deck's ASET/ASET1)");
-  cb->add_option("-n,--modes", a->n_modes, "fixed-interface modes to keep (default 20)")->check(CLI::NonNegativeNumber);
+  cb->add_option("-n,--modes", a->n_modes, "fixed-interface modes to keep (default: the deck's EIGRL ND, else 20)")
+      ->check(CLI::NonNegativeNumber);
   cb->add_option("--fcut", a->f_cut_hz, "keep every fixed-interface mode below this frequency [Hz] instead of -n")
       ->check(CLI::PositiveNumber);
   cb->add_option("--resvec", a->resvec, "grids loaded by unit forces and moments: residual vectors (RESVEC)");
   cb->add_option("--output-grids", a->output_grids, "grids with recovery rows (boundary, resvec and check grids always)");
   cb->add_option("--spc", a->spc, "SPC set of the component (default: the deck's case control)");
-  cb->add_option("--first-spoint", a->first_spoint, "id of the first modal coordinate (SPOINT), default 900001")
+  cb->add_option("--first-spoint", a->first_spoint,
+                 "id of the first modal coordinate (SPOINT), default: the deck's QSET1, else 900001")
       ->check(CLI::PositiveNumber);
   cb->add_option("--block-size", a->block_size, "right-hand sides per block solve for the modes (default n/4 in [8, 48])")
       ->check(CLI::NonNegativeNumber);
   cb->add_option("--hold", a->hold, "boundary grids held in the static check, e.g. 1 (default: the whole boundary)");
-  cb->add_option("--check-grid", a->check_grid, "grid loaded in the static check (default: farthest from the boundary)");
+  cb->add_option("--check-grid", a->check_grid, "grid loaded in the static check (default: the free grid farthest from the boundary)");
   cb->add_option("--compare-modes", a->compare_modes, "full-model modes compared with the reduced model (default 10)")
       ->check(CLI::NonNegativeNumber);
   cb->add_flag("--no-check", a->no_check, "skip the validation against the full model");

@@ -6,4 +6,4 @@ add_test(NAME craig_bampton.static_validation
          COMMAND $<TARGET_FILE:flexrom_verify_craig_bampton> "${CMAKE_SOURCE_DIR}/data/models/high_lift")
 add_test(NAME craig_bampton.cli
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli_checks.sh" $<TARGET_FILE:flexrom>
-                 "${CMAKE_SOURCE_DIR}/data/models/high_lift")
+                 "${CMAKE_SOURCE_DIR}/data/models/high_lift" "${CMAKE_SOURCE_DIR}/.venv/bin/python")

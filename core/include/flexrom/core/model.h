@@ -324,6 +324,9 @@ struct Model {
   int barmass() const;
 
   const Grid& grid(int id, const SourceLocation& where, const std::string& card, long card_id) const;
+
+  // ASET, ASET1: the card that named each DOF of `aset` ("deck.bdf:47: ASET1"), for messages.
+  std::map<DofRef, std::string> aset_card;
 };
 
 }  // namespace flexrom::core

@@ -2,7 +2,7 @@
 # one ctest test per group (the whole catalogue runs in a few seconds). python3 is Debian's
 # (the runner needs nothing beyond the standard library).
 find_program(FLEXROM_PYTHON3 python3 REQUIRED)
-foreach(group bdf toml csv fluent hdf5 reduced)
+foreach(group bdf toml csv fluent hdf5 reduced transient)
   add_test(NAME malformed.${group}
            COMMAND ${FLEXROM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/run_catalogue.py $<TARGET_FILE:flexrom> ${group})
 endforeach()

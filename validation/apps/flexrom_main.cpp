@@ -2,8 +2,9 @@
 //   flexrom modes  MODEL.bdf [-n N] [-o OUT.h5] [--json]
 //   flexrom mass   MODEL.bdf [--grid G] [--json]
 //   flexrom static MODEL.bdf [--nodes 1,31] [-o OUT.h5] [--json]
-//   flexrom run    MODEL.bdf            (the deck's SOL 101 / SOL 103 with its case control)
+//   flexrom run    MODEL.bdf            (the deck's SOL 101 / 103 / 109 / 129 with its case control)
 //   flexrom reduce cb MODEL.bdf --boundary ... -n N [--resvec GRIDS] -o OUT.h5
+//   flexrom transient MODEL.bdf|ASSEMBLY.toml [--nodes 1,21] [--gaps 11,12] [-o OUT.h5] [--json]
 // Exit status: 0 ok, 2 bad input (file:line: card id: what), 3 numerical failure.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
       cli::add_run_command(app),
       cli::add_reduce_command(app),
       cli::add_transfer_command(app),
+      cli::add_transient_command(app),
   };
   try {
     app.parse(argc, argv);

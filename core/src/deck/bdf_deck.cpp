@@ -142,7 +142,8 @@ void parse_executive(const std::vector<Line>& lines, ExecutiveControl& exec) {
       std::string v = trim(u.substr(3));
       v = v.substr(0, v.find_first_of(" ,"));
       static const std::map<std::string, int> named = {
-          {"SESTATIC", 101}, {"STATICS", 101}, {"SEMODES", 103}, {"MODES", 103}};
+          {"SESTATIC", 101}, {"STATICS", 101}, {"SEMODES", 103}, {"MODES", 103},
+          {"SEDTRAN", 109},  {"NLTRAN", 129}};
       if (auto it = named.find(v); it != named.end()) {
         exec.sol = it->second;
       } else {
@@ -169,7 +170,9 @@ void parse_executive(const std::vector<Line>& lines, ExecutiveControl& exec) {
 std::string canonical_case_key(const std::string& key) {
   static const char* known[] = {"LOAD", "SPC", "MPC", "METHOD", "SUBTITLE", "LABEL", "TITLE",
                                 "DISPLACEMENT", "ECHO", "STRESS", "FORCE", "SPCFORCES", "OLOAD",
-                                "VECTOR", "SUBCASE", "ANALYSIS"};
+                                "VECTOR", "SUBCASE", "ANALYSIS",
+                                // transient response (TSTEP before TSTEPNL: "TSTEP" is a prefix of it)
+                                "DLOAD", "TSTEP", "TSTEPNL"};
   for (const char* k : known) {
     std::string ks(k);
     if (key == ks) return ks;

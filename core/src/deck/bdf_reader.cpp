@@ -10,6 +10,7 @@
 #include "flexrom/core/bdf_fields.h"
 #include "flexrom/core/element_quality.h"
 #include "bdf_reader_shells_solids.h"
+#include "bdf_reader_dynamics.h"
 
 namespace flexrom::core {
 
@@ -52,8 +53,8 @@ namespace {
 // other solution sequences' data); counted, not read.
 const std::set<std::string> kNoEffect = {
     "PLOTEL", "DTI",    "DOPTPRM", "DESVAR", "DRESP1", "DRESP2", "DCONSTR", "DCONADD", "DVPREL1",
-    "DVPREL2", "DLINK", "TABDMP1", "TSTEP",  "FREQ",   "FREQ1",  "FREQ2",   "NLPARM",  "MAT4",
-    "MAT5",   "TEMPD",  "MONPNT1", "SPOINT", "BCTSET", "BSURF",  "TABLED1", "GRDSET_IGNORED"};
+    "DVPREL2", "DLINK", "TABDMP1", "FREQ",   "FREQ1",  "FREQ2",   "NLPARM",  "MAT4",
+    "MAT5",   "TEMPD",  "MONPNT1", "SPOINT", "BCTSET", "BSURF",  "GRDSET_IGNORED"};
 
 // Physics cards that flexrom does not (yet) support: reading on would give wrong answers.
 // Any card that is neither read, nor listed in kNoEffect, is rejected the same way.
@@ -667,10 +668,12 @@ struct Builder {
     std::string name = f.string_or(1, "N", "");
     if (name.empty()) f.fail(1, "parameter name is blank");
     std::string value = f.raw(2);
-    static const std::set<std::string> honoured = {"WTMASS", "COUPMASS", "GRDPNT", "AUTOSPC", "K6ROT"};
+    // ALPHA1, ALPHA2 (Rayleigh damping), G and W3 (structural damping as G/W3 K): transient only.
+    static const std::set<std::string> honoured = {"WTMASS", "COUPMASS", "GRDPNT", "AUTOSPC", "K6ROT",
+                                                   "ALPHA1", "ALPHA2", "G",     "W3"};
     if (honoured.count(name)) {
       if (value.empty()) f.fail(2, "PARAM " + name + " needs a value");
-      if (name == "WTMASS" || name == "K6ROT") {
+      if (name == "WTMASS" || name == "K6ROT" || name == "ALPHA1" || name == "ALPHA2" || name == "G" || name == "W3") {
         if (!parse_nastran_real(value)) f.fail(2, "PARAM " + name + ": expected a real, got '" + value + "'");
       } else if (name == "AUTOSPC") {
         if (value != "YES" && value != "NO") f.fail(2, "PARAM AUTOSPC must be YES or NO");
@@ -917,6 +920,7 @@ Model build_model(const Deck& deck) {
       {"PARAM", [&](const CardFields& f) { b.param(f); }},
   };
   add_shell_solid_handlers(m, handlers);
+  add_dynamics_handlers(m, handlers);
   for (const auto& card : deck.cards) {
     CardFields f(card);
     auto h = handlers.find(card.name);
@@ -931,6 +935,7 @@ Model build_model(const Deck& deck) {
   resolve_coordinates(b);
   check_references(m);
   check_shell_solid_references(m);
+  check_dynamics_references(m);
   m.quality_warnings = element_quality_warnings(m);  // throws on a non-positive Jacobian
   return m;
 }

@@ -63,4 +63,18 @@ struct ModesArgs {
 int run_modes(const Common& c, const ModesArgs& a);
 int run_static(const Common& c, const std::string& nodes);
 
+// flexrom transient (SOL 129 / SOL 109), also what `run` dispatches those to.
+struct TransientArgs {
+  std::string nodes, gaps;
+  std::string method = "newmark";
+  double alpha = -0.05;
+  bool static_start = false;
+  double damping = 0;
+  int damping_modes = 20;
+  std::string solver = "auto";
+};
+int run_transient(const Common& c, const TransientArgs& a);
+
+Command add_transient_command(CLI::App& app);
+
 }  // namespace flexrom::cli

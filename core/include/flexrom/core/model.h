@@ -11,6 +11,7 @@
 
 #include "flexrom/core/bdf_deck.h"
 #include "flexrom/core/coordinates.h"
+#include "flexrom/core/dynamic_cards.h"
 #include "flexrom/core/errors.h"
 
 namespace flexrom::core {
@@ -327,6 +328,17 @@ struct Model {
 
   // ASET, ASET1: the card that named each DOF of `aset` ("deck.bdf:47: ASET1"), for messages.
   std::map<DofRef, std::string> aset_card;
+
+  // ---- Transient response: CGAP, PGAP, TIC, DAREA, DLOAD, TLOAD1, TLOAD2, TABLED1, TSTEPNL,
+  // TSTEP (dynamic_cards.h, bdf_reader_dynamics.cpp; integrated by core/src/transient/).
+  std::map<int, GapCard> gaps;
+  std::map<int, GapProperty> gap_props;
+  std::vector<InitialCondition> initial_conditions;
+  std::vector<DareaEntry> dareas;
+  std::map<int, DynamicLoadCombination> dloads;
+  std::map<int, TransientLoadCard> tloads;
+  std::map<int, DynamicTable> dynamic_tables;
+  std::map<int, TimeStepControl> time_steps, nonlinear_time_steps;  // TSTEP, TSTEPNL
 };
 
 }  // namespace flexrom::core

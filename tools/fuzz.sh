@@ -35,6 +35,13 @@ nice -n 19 ninja -C "$b" "${targets[@]/#/fuzz_}" >/dev/null
 # ---- seeds ----------------------------------------------------------------------------------------
 shared="$here/../shared/reference-cases"
 fixtures="$here/tests/fuzz/fixtures"
+# the reference cases reuse file names (modal_mode09.csv in many folders): each copy is named by
+# its folder so that none overwrites another (and cp never fails the run on a repeated name)
+shared_seeds() {  # dir MAX FIND-TESTS...
+  local d="$1" max="$2" f files; shift 2
+  mapfile -t files < <(find "$shared" -type f "$@" | sort)
+  for f in "${files[@]:0:max}"; do cp "$f" "$d/$(basename "$(dirname "$f")")_$(basename "$f")"; done
+}
 seeds() {  # target dir
   local t="$1" d="$2"
   mkdir -p "$d"
@@ -42,10 +49,10 @@ seeds() {  # target dir
     bdf)
       cp "$here"/data/models/*.bdf "$here"/data/models/high_lift/*.bdf "$here"/validation/cases/cli/*.bdf \
         "$fixtures"/*.bdf "$here"/tools/fuzz/seeds/*.bdf "$d"/
-      [[ -d "$shared" ]] && find "$shared" -name '*.bdf' -size -64k -exec cp {} "$d"/ \; ;;
+      [[ -d "$shared" ]] && shared_seeds "$d" 100000 -name '*.bdf' -size -64k ;;
     surface_csv)
       cp "$fixtures"/*.csv "$d"/
-      [[ -d "$shared" ]] && find "$shared" -name '*.csv' -size -16k | head -20 | xargs -r cp -t "$d" ;;
+      [[ -d "$shared" ]] && shared_seeds "$d" 20 -name '*.csv' -size -16k ;;
     surface_fluent)
       cp "$fixtures"/fluent_*.txt "$d"/ ;;
     surface_hdf5)

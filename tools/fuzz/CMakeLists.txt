@@ -13,6 +13,11 @@ target_compile_options(flexrom_fuzz_replay PRIVATE ${flexrom_warnings})
 add_executable(flexrom_fuzz_make_seeds make_seeds.cpp)
 target_link_libraries(flexrom_fuzz_make_seeds PRIVATE flexrom::rom)
 target_compile_options(flexrom_fuzz_make_seeds PRIVATE ${flexrom_warnings})
+# toml++ guard (validation/apps/cli/toml_parser.h) checked with assertions on, as in the fuzz build
+add_executable(flexrom_toml_guard_check toml_guard_check.cpp)
+target_include_directories(flexrom_toml_guard_check PRIVATE ${CMAKE_SOURCE_DIR}/validation/apps)
+target_compile_options(flexrom_toml_guard_check PRIVATE ${flexrom_warnings} -UNDEBUG)
+add_test(NAME fuzz_regressions.toml_header_guard COMMAND flexrom_toml_guard_check)
 set(flexrom_fuzz_targets bdf surface_csv surface_fluent surface_hdf5 toml reduced_model)
 foreach(t ${flexrom_fuzz_targets})
   # the kept inputs: every crash, hang or report the fuzzer found (fixed), and the seeds

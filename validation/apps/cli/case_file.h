@@ -1,7 +1,7 @@
 #pragma once
 // A TOML case file (toml++) checked against a schema: every table and key must be a known one, so
 // that a typo is an error naming the file and line. Values come with their location in errors.
-#include <toml++/toml.h>
+#include "cli/toml_parser.h"
 
 #include <filesystem>
 #include <map>

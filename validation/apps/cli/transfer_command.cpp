@@ -5,7 +5,6 @@
 // Exit status: 0 ok, 2 bad input (including too few or collinear nodes, naming the component),
 // 3 numerical failure.
 #include <fmt/format.h>
-#include <toml++/toml.h>
 #include <unistd.h>
 
 #include <cmath>

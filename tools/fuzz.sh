@@ -16,10 +16,14 @@ target="${1:-all}"
 seconds="${2:-1200}"
 if [[ "$target" == all ]]; then targets=("${all[@]}"); else targets=("$target"); fi
 "$here/tools/fuzz_setup.sh"
+# FLEXROM_FUZZ_NO_BUILD=1: run the fuzz targets as they are in build-fuzz/ (built earlier), without
+# rebuilding build/ or build-fuzz/ -- for a run while the worktree is mid-rebase or mid-change on a
+# busy machine; the log then fuzzes the sources the binaries were built from.
+if [[ -n "${FLEXROM_FUZZ_NO_BUILD:-}" ]]; then :
 # the gcc build (build/) provides flexrom, the seed maker and the uninstrumented libraries; an
 # existing build/ is used as configured (rerunning tools/build.sh could flip its -Werror setting
 # and rebuild everything)
-if [[ -f "$here/build/build.ninja" ]]; then
+elif [[ -f "$here/build/build.ninja" ]]; then
   ninja -C "$here/build" flexrom flexrom_fuzz_make_seeds flexrom_cli >/dev/null
 else
   "$here/tools/build.sh" flexrom flexrom_fuzz_make_seeds flexrom_cli >/dev/null
@@ -30,7 +34,7 @@ if [[ ! -f "$b/build.ninja" ]]; then
     -DFLEXROM_FUZZ=ON -DFLEXROM_FUZZ_BASE_BUILD="$here/build" \
     -DCMAKE_CXX_COMPILER_LAUNCHER="$(command -v ccache || true)" >"$b.cmake.log" 2>&1 || { cat "$b.cmake.log"; exit 1; }
 fi
-nice -n 19 ninja -C "$b" "${targets[@]/#/fuzz_}" >/dev/null
+[[ -n "${FLEXROM_FUZZ_NO_BUILD:-}" ]] || nice -n 19 ninja -C "$b" "${targets[@]/#/fuzz_}" >/dev/null
 
 # ---- seeds ----------------------------------------------------------------------------------------
 shared="$here/../shared/reference-cases"

@@ -181,7 +181,10 @@ struct Handle {
 void check_extent(hid_t ds, hsize_t values, const std::string& path, const std::string& name) {
   const double bytes = 8.0 * double(values);
   const double stored = double(H5Dget_storage_size(ds));
-  if (bytes > std::max(64.0 * (1 << 20), 1024.0 * stored))
+  // values declared but none stored (an unwritten dataset: libhdf5 would hand back its fill value,
+  // up to the 64 MiB below, after a memset per read: a fuzz timeout), or far more than the
+  // stored bytes could hold even compressed
+  if (values > 0 && (stored == 0 || bytes > std::max(64.0 * (1 << 20), 1024.0 * stored)))
     throw InputError(fmt::format("{}: dataset {} declares {} values but stores {} bytes (damaged file?)", path, name,
                                  values, stored));
 }
@@ -310,20 +313,26 @@ std::vector<long> H5Reader::dims(const std::string& name) const {
 }
 
 std::vector<std::string> H5Reader::children(const std::string& group) const {
+  // Everything read here comes from the file and is checked before use: a damaged group (its
+  // info or a member's name unreadable, a link count no surface file has) is an InputError
+  // naming the file and group, never a bare HDF5 failure or a skipped member (fuzz finding,
+  // tests/fuzz/surface_hdf5/).
+  constexpr hsize_t max_members = hsize_t(1) << 24;  // far above any step count; a garbage count is larger
   std::vector<std::string> names;
-  hid_t g = H5Gopen2(file_, group.c_str(), H5P_DEFAULT);
-  if (g < 0) throw InputError(path_ + ": group " + group + " not found");
+  Handle g(H5Gopen2(file_, group.c_str(), H5P_DEFAULT), H5Gclose);
+  if (g.id < 0) throw InputError(path_ + ": group " + group + " not found");
   H5G_info_t info;
-  check(H5Gget_info(g, &info), "info " + group);
+  if (H5Gget_info(g.id, &info) < 0) throw InputError(path_ + ": group " + group + " cannot be read (damaged file?)");
+  if (info.nlinks > max_members)
+    throw InputError(fmt::format("{}: group {} claims {} members (damaged file?)", path_, group, info.nlinks));
   for (hsize_t i = 0; i < info.nlinks; ++i) {
-    ssize_t n = H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
-    if (n < 0) continue;
-    std::string s(size_t(n) + 1, '\0');
-    H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, s.data(), size_t(n) + 1, H5P_DEFAULT);
+    ssize_t n = H5Lget_name_by_idx(g.id, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    std::string s(n > 0 ? size_t(n) + 1 : 1, '\0');
+    if (n <= 0 || H5Lget_name_by_idx(g.id, ".", H5_INDEX_NAME, H5_ITER_INC, i, s.data(), size_t(n) + 1, H5P_DEFAULT) != n)
+      throw InputError(fmt::format("{}: group {}: the name of member {} cannot be read (damaged file?)", path_, group, i));
     s.resize(size_t(n));
     names.push_back(s);
   }
-  H5Gclose(g);
   return names;
 }
 

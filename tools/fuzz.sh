@@ -82,8 +82,14 @@ for t in "${targets[@]}"; do
   mkdir -p "$corpus" "$found" "$(dirname "$log")"
   seeds "$t" "$seed"
   cp "$here/tests/fuzz/$t"/* "$seed"/ 2>/dev/null || true
+  # the HDF5 targets: whole allocation stacks through libhdf5 (built without frame pointers), so
+  # that the lsan.supp entries for libhdf5's own leaks on damaged files can match; and malloc
+  # returning NULL for an absurd size libhdf5 read from a damaged file, as glibc does (libhdf5
+  # then fails cleanly), instead of ASan's abort
+  opts="$ASAN_OPTIONS"
+  [[ "$t" == surface_hdf5 || "$t" == reduced_model ]] && opts="$opts:fast_unwind_on_malloc=0:allocator_may_return_null=1"
   start=$(date +%s)
-  ( cd "$found" && nice -n 19 "$b/tools/fuzz/fuzz_$t" "$corpus" "$seed" -max_total_time="$seconds" -timeout=10 \
+  ( cd "$found" && ASAN_OPTIONS="$opts" nice -n 19 "$b/tools/fuzz/fuzz_$t" "$corpus" "$seed" -max_total_time="$seconds" -timeout=10 \
       -rss_limit_mb=2048 -max_len=65536 -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 \
       -artifact_prefix="$found/" -print_final_stats=1 ) >"$log" 2>&1 || true
   end=$(date +%s)

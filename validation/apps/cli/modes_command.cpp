@@ -6,6 +6,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "cli/assembly_case.h"
 #include "cli/case_file.h"
 #include "cli/command.h"
 #include "flexrom/core/analysis.h"
@@ -246,19 +247,9 @@ void describe_assembly(const rom::AssembledModel& am, const std::vector<rom::Red
 int run_modes_assembly(const Common& c, const ModesArgs& args) {
   const CaseFile cf(c.model, {{"assembly", {"components", "fe", "spc"}}});
   if (!cf.has("assembly")) throw InputError(c.model + ": no [assembly] table");
-  std::vector<rom::ReducedModel> parts;
-  std::vector<std::string> names;
-  const toml::array* list = cf.root()["assembly"]["components"].as_array();
-  if (!list || list->empty()) throw InputError(cf.where("assembly", "components") + ": give at least one reduced model");
-  for (const auto& e : *list) {
-    if (!e.is_string()) throw InputError(cf.where("assembly", "components") + ": must be file names");
-    std::filesystem::path p(*e.value<std::string>());
-    if (p.is_relative()) p = std::filesystem::path(c.model).parent_path() / p;
-    if (!std::filesystem::is_regular_file(p))
-      throw InputError(fmt::format("{}: {}: no such file", cf.where("assembly", "components"), p.string()));
-    parts.push_back(rom::read_reduced_model(p.string()));
-    names.push_back(p.string());
-  }
+  AssemblyComponents components = read_assembly_components(cf, c.model);
+  std::vector<rom::ReducedModel>& parts = components.parts;
+  const std::vector<std::string>& names = components.names;
   core::Model fe;
   if (cf.has("assembly", "fe")) {
     Common fc = c;

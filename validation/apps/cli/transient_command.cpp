@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "cli/assembly_case.h"
 #include "cli/case_file.h"
 #include "cli/command.h"
 #include "flexrom/core/analysis.h"
@@ -60,17 +61,9 @@ Setup setup_assembly(const Common& c) {
   if (!cf.has("assembly", "fe"))
     throw InputError(c.model + ": [assembly] fe is required for a transient run (its deck carries the gaps, loads, "
                                "TIC, TSTEPNL and case control)");
-  std::vector<rom::ReducedModel> parts;
-  std::vector<std::string> names;
-  const toml::array* list = cf.root()["assembly"]["components"].as_array();
-  if (!list || list->empty()) throw InputError(cf.where("assembly", "components") + ": give at least one reduced model");
-  for (const auto& e : *list) {
-    if (!e.is_string()) throw InputError(cf.where("assembly", "components") + ": must be file names");
-    std::filesystem::path p(*e.value<std::string>());
-    if (p.is_relative()) p = std::filesystem::path(c.model).parent_path() / p;
-    parts.push_back(rom::read_reduced_model(p.string()));
-    names.push_back(p.string());
-  }
+  AssemblyComponents components = read_assembly_components(cf, c.model);
+  std::vector<rom::ReducedModel>& parts = components.parts;
+  const std::vector<std::string>& names = components.names;
   Common fc = c;
   fc.model = cf.file("assembly", "fe");
   core::Model fe = load_model(fc);
